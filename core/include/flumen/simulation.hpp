@@ -1,0 +1,72 @@
+// A run of a validated scene: construction (validation, plugins), plan, run and benchmark.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flumen/plugin_catalog.hpp"
+#include "flumen/scene.hpp"
+
+namespace flumen {
+
+// What `flumen plan` prints: libraries, components, stages in order, fields.
+struct PlanStage {
+  std::string phase, name, component;
+  std::vector<std::string> reads, writes, accumulates;
+};
+struct Plan {
+  std::vector<std::string> libraries;
+  std::vector<std::pair<std::string, std::string>> components;  // name, library
+  std::vector<PlanStage> stages;
+  std::vector<std::pair<std::string, std::string>> fields;  // name, owner
+  std::size_t fluid_particles = 0, wall_particles = 0;
+  double smoothing_length = 0, support_radius = 0, sound_speed = 0;
+};
+
+struct RunOptions {
+  std::string out_dir;        // empty: results/<scene name>
+  bool write_output = true;   // frames, probes, summary
+  long max_steps = 0;         // overrides run.max_steps when > 0
+  bool progress = true;
+};
+
+struct StageTime {
+  std::string name;
+  double seconds = 0;
+};
+
+// Figures of a finished (or stopped) run; also written to summary.json.
+struct RunSummary {
+  std::string status = "completed";  // or "failed: <message>"
+  long steps = 0;
+  double end_time = 0, wall_seconds = 0, particle_steps_per_second = 0;
+  double mass_start = 0, mass_end = 0, energy_start = 0, energy_end = 0;
+  double min_dt = 0, max_dt = 0;
+  std::uint64_t state_hash = 0;
+  std::size_t particles = 0, fluid_particles = 0;
+  double neighbours_per_particle = 0;
+  std::vector<StageTime> stage_times;
+  std::string out_dir;
+};
+
+// Dimension-independent face of Simulation<D>.
+class Simulation {
+ public:
+  virtual ~Simulation() = default;
+  // Validates the whole scene, loads the libraries its components need, builds the
+  // particles and the plan. Writes nothing to disk; throws InputError.
+  static std::unique_ptr<Simulation> create(const Scene& scene, const PluginCatalog& catalog);
+
+  virtual Plan plan() const = 0;
+  // Runs to the end time. On a guard failure: writes what was good, then throws
+  // SimulationError (summary.json records the failure).
+  virtual RunSummary run(const RunOptions& options) = 0;
+  virtual std::uint64_t state_hash() const = 0;
+};
+
+// 64-bit FNV-1a over bytes, used for state hashes.
+std::uint64_t fnv1a(const void* data, std::size_t bytes, std::uint64_t seed = 14695981039346656037ull);
+
+}  // namespace flumen

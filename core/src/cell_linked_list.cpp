@@ -1,0 +1,101 @@
+// Cell-linked-list binning (counting sort) and neighbour-pair construction.
+#include "flumen/cell_linked_list.hpp"
+
+#include <tbb/enumerable_thread_specific.h>
+
+#include <cmath>
+
+#include "flumen/error.hpp"
+#include "flumen/kernel.hpp"
+#include "flumen/parallel.hpp"
+
+namespace flumen {
+
+template <int D>
+void CellLinkedList<D>::configure(const Vec<D>& lower, const Vec<D>& upper, double cell_size) {
+  if (!(cell_size > 0)) throw InputError("cell size must be positive");
+  lower_ = lower;
+  inv_cell_ = 1.0 / cell_size;
+  n_ = {1, 1, 1};
+  double cells = 1;
+  for (int k = 0; k < D; ++k) {
+    n_[k] = std::max(1, static_cast<int>(std::ceil((upper[k] - lower[k]) * inv_cell_)));
+    cells *= n_[k];
+  }
+  if (cells > 4e8)
+    throw InputError("domain of " + std::to_string(cells) +
+                     " cells is too large for the cell list: shrink the domain box");
+  cell_start_.assign(static_cast<std::size_t>(cells) + 1, 0);
+}
+
+template <int D>
+void CellLinkedList<D>::build(std::span<const Vec<D>> x) {
+  const std::size_t n = x.size();
+  cell_of_.resize(n);
+  order_.resize(n);
+  for_each_particle(n, [&](std::size_t i) {
+    std::array<int, 3> c{0, 0, 0};
+    for (int k = 0; k < D; ++k) c[k] = cell_coordinate(x[i][k], k);
+    cell_of_[i] = static_cast<std::uint32_t>(linear(c[0], c[1], c[2]));
+  });
+  // Counting sort by cell; stable, so equal cells keep index order (deterministic).
+  std::fill(cell_start_.begin(), cell_start_.end(), 0u);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
+  for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+  // Reuse order_ as the fill cursor via a second pass over a copy of the starts.
+  cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) order_[cursor_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+template <int D>
+void CellLinkedList<D>::find_neighbours(std::span<const Vec<D>> x, double radius,
+                                        const Kernel& kernel, double h,
+                                        NeighbourList& out) const {
+  const std::size_t n = x.size();
+  const double r2max = radius * radius;
+  out.offset.resize(n + 1);
+  out.offset[0] = 0;
+  // Pass 1: count.
+  for_each_particle(n, [&](std::size_t i) {
+    std::uint32_t count = 0;
+    const Vec<D> xi = x[i];
+    for_each_candidate(xi, [&](std::uint32_t j) {
+      if (j != i && (xi - x[j]).squaredNorm() <= r2max) ++count;
+    });
+    out.offset[i + 1] = count;
+  });
+  for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
+  const std::size_t pairs = out.offset[n];
+  if (out.j.size() < pairs) {
+    // Grow geometrically so that a run settles to no allocation per step.
+    const std::size_t cap = pairs + pairs / 4;
+    out.j.resize(cap);
+    out.w.resize(cap);
+    out.f.resize(cap);
+  }
+  // Pass 2: fill j and r (in w), then evaluate the kernel over the block's pairs.
+  for_each_block(n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      std::size_t k = out.offset[i];
+      const Vec<D> xi = x[i];
+      for_each_candidate(xi, [&](std::uint32_t j) {
+        if (j == i) return;
+        const double r2 = (xi - x[j]).squaredNorm();
+        if (r2 <= r2max) {
+          out.j[k] = j;
+          out.w[k] = std::sqrt(r2);
+          ++k;
+        }
+      });
+    }
+    const std::size_t p0 = out.offset[b], p1 = out.offset[e];
+    std::span<const double> r(out.w.data() + p0, p1 - p0);
+    kernel.evaluate(r, h, std::span<double>(out.w.data() + p0, p1 - p0),
+                    std::span<double>(out.f.data() + p0, p1 - p0));
+  });
+}
+
+template class CellLinkedList<2>;
+template class CellLinkedList<3>;
+
+}  // namespace flumen

@@ -1,0 +1,32 @@
+// VTK XML PolyData (.vtp) frames and the ParaView .pvd collection that lists them.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "flumen/particle_store.hpp"
+
+namespace flumen {
+
+// Writes particles as vertices with position, velocity, density, pressure, kind, id
+// (base64-encoded binary arrays). Writes to a temporary name and renames, so a
+// frame on disk is always complete.
+template <int D>
+void write_vtp_frame(const std::string& path, const ParticleStore<D>& particles, double time);
+
+// A .pvd collection, rewritten in full after each frame so it is always valid.
+class PvdCollection {
+ public:
+  explicit PvdCollection(std::string path) : path_(std::move(path)) {}
+  void add(double time, const std::string& relative_file);
+
+ private:
+  std::string path_;
+  std::vector<std::pair<double, std::string>> frames_;
+};
+
+std::string base64_encode(const std::uint8_t* data, std::size_t size);
+
+}  // namespace flumen

@@ -1,0 +1,64 @@
+// Dynamic boundary particles (DBC; Crespo, Gomez-Gesteira & Dalrymple 2007).
+#include <algorithm>
+
+#include "flumen/parallel.hpp"
+#include "flumen/registry.hpp"
+
+namespace flumen {
+namespace {
+
+// Wall particles obey the continuity equation and the EOS but keep their prescribed
+// position and velocity: D rho_b/Dt = sum_f m_f u_bf . grad_b W_bf over fluid
+// neighbours f; rho_b is clamped to >= rho0 before the EOS (DualSPHysics JSphCpu).
+// The fluid feels them through the ordinary momentum and viscosity sums.
+template <int D>
+class DynamicBoundaryCrespo2007 final : public Component<D> {
+ public:
+  explicit DynamicBoundaryCrespo2007(const Parameters&) {}
+  void setup(SetupContext<D>& s) override {
+    rho0_ = s.constants().density;
+    s.add_stage({"wall_density_clamp", Phase::state, {"kind"}, {"density"}, {},
+                 [this](StepContext<D>& c) {
+                   auto rho = c.particles.density();
+                   const auto kind = c.particles.kind();
+                   for_each_particle(rho.size(), [&](std::size_t i) {
+                     if (kind[i] == kWall) rho[i] = std::max(rho[i], rho0_);
+                   });
+                 }});
+    s.add_stage({"wall_continuity", Phase::rates, {"position", "velocity", "mass", "kind"}, {},
+                 {"density_rate"}, [](StepContext<D>& c) {
+                   auto& P = c.particles;
+                   const auto x = P.position();
+                   const auto u = P.velocity();
+                   const auto m = P.mass();
+                   const auto kind = P.kind();
+                   auto drho = P.density_rate();
+                   const auto& nl = c.neighbours;
+                   for_each_particle(P.size(), [&](std::size_t i) {
+                     if (kind[i] != kWall) return;
+                     double sum = 0;
+                     for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
+                       const std::uint32_t j = nl.j[k];
+                       if (kind[j] != kFluid) continue;
+                       sum += m[j] * (u[i] - u[j]).dot(x[i] - x[j]) * nl.f[k];
+                     }
+                     drho[i] += sum;
+                   });
+                 }});
+  }
+
+ private:
+  double rho0_ = 1000;
+};
+
+}  // namespace
+}  // namespace flumen
+
+FLUMEN_PLUGIN(flumen_boundaries, registry) {
+  using namespace flumen;
+  registry.add_component<DynamicBoundaryCrespo2007>(
+      {"boundary.dynamic", "boundary",
+       "dynamic boundary particles: walls evolve density by continuity and the EOS",
+       "Crespo, Gomez-Gesteira & Dalrymple (2007) CMC 5(3):173; PHYSICS.md 5c",
+       {}});
+}

@@ -1,0 +1,4 @@
+flumen_add_plugin(flumen_kernels OUTPUT_DIRECTORY ${FLUMEN_PLUGIN_OUTPUT_DIR}
+  SOURCES kernels_plugin.cpp cubic_spline_kernel.cpp gaussian_kernel.cpp wendland_c2_kernel.cpp)
+install(TARGETS flumen_kernels LIBRARY DESTINATION ${FLUMEN_PLUGIN_DIR})
+install(FILES ${FLUMEN_PLUGIN_OUTPUT_DIR}/flumen_kernels.manifest.json DESTINATION ${FLUMEN_PLUGIN_DIR})

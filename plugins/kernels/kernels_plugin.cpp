@@ -1,0 +1,8 @@
+// Entry points of libflumen_kernels.
+#include "kernels.hpp"
+
+FLUMEN_PLUGIN(flumen_kernels, registry) {
+  flumen::kernels::register_cubic_spline(registry);
+  flumen::kernels::register_gaussian(registry);
+  flumen::kernels::register_wendland_c2(registry);
+}

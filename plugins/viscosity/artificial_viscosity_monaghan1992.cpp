@@ -1,0 +1,79 @@
+// Monaghan artificial viscosity (seed eq. 33; Monaghan 1992).
+#include <cmath>
+
+#include "flumen/parallel.hpp"
+#include "flumen/registry.hpp"
+
+namespace flumen {
+namespace {
+
+// Du_i/Dt += -sum_j m_j Pi_ij grad_i W_ij with, for u_ij.x_ij < 0,
+// Pi_ij = (-alpha c_ij mu_ij + beta mu_ij^2) / rho_ij, mu_ij = h u_ij.x_ij/(r_ij^2 + 0.01 h^2),
+// c_ij = c0 (as DualSPHysics) and rho_ij = (rho_i + rho_j)/2 (seed eq. 33; PHYSICS.md 2.3).
+// Also limits dt <= h / (c0 + h max|u_ij.x_ij|/(r^2 + eta^2)) (Monaghan & Kos 1999).
+// Reads position, velocity, density, mass; accumulates acceleration; writes viscous_rate.
+template <int D>
+class ArtificialViscosityMonaghan1992 final : public Component<D> {
+ public:
+  explicit ArtificialViscosityMonaghan1992(const Parameters& p)
+      : alpha_(p.number("alpha")), beta_(p.number("beta")) {}
+  void setup(SetupContext<D>& s) override {
+    h_ = s.constants().smoothing_length;
+    c0_ = s.eos().reference_sound_speed();
+    rate_ = s.particles().add_scalar("viscous_rate", s.component_name());
+    s.add_stage({"artificial_viscosity", Phase::rates, {"position", "velocity", "density", "mass", "kind"},
+                 {"viscous_rate"}, {"acceleration"}, [this](StepContext<D>& c) { run(c); }});
+    s.add_time_step_limit("viscous-acoustic", [this](const ParticleStore<D>& P) {
+      const auto r = P.scalar(rate_);
+      const double mu = reduce_max(r.size(), 0.0, [&](std::size_t i) { return r[i]; });
+      return h_ / (c0_ + h_ * mu);
+    });
+  }
+
+ private:
+  void run(StepContext<D>& c) const {
+    auto& P = c.particles;
+    const auto x = P.position();
+    const auto u = P.velocity();
+    const auto m = P.mass();
+    const auto rho = P.density();
+    const auto kind = P.kind();
+    auto a = P.acceleration();
+    auto rate = P.scalar(rate_);
+    const auto& nl = c.neighbours;
+    const double eta2 = 0.01 * h_ * h_;
+    for_each_particle(P.size(), [&](std::size_t i) {
+      rate[i] = 0;
+      if (kind[i] != kFluid) return;
+      Vec<D> sum = Vec<D>::Zero();
+      double max_rate = 0;
+      for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
+        const std::uint32_t j = nl.j[k];
+        const Vec<D> xij = x[i] - x[j];
+        const double ux = (u[i] - u[j]).dot(xij);
+        const double s = ux / (xij.squaredNorm() + eta2);
+        max_rate = std::max(max_rate, std::abs(s));
+        if (ux >= 0) continue;
+        const double mu = h_ * s;
+        const double pi_ij = (-alpha_ * c0_ * mu + beta_ * mu * mu) / (0.5 * (rho[i] + rho[j]));
+        sum += (m[j] * pi_ij * nl.f[k]) * xij;
+      }
+      a[i] -= sum;
+      rate[i] = max_rate;
+    });
+  }
+  double alpha_, beta_, h_ = 0, c0_ = 0;
+  ScalarField rate_;
+};
+
+}  // namespace
+}  // namespace flumen
+
+FLUMEN_PLUGIN(flumen_viscosity, registry) {
+  using namespace flumen;
+  registry.add_component<ArtificialViscosityMonaghan1992>(
+      {"viscosity.artificial", "viscosity", "Monaghan artificial viscosity (alpha, beta)",
+       "seed eq. (33); Monaghan (1992) Annu. Rev. Astron. Astrophys. 30:543",
+       {number("alpha", 0.1, "-", "linear coefficient: 0.01 for waves, up to 0.1 for dam breaks", 0, 1),
+        number("beta", 0, "-", "quadratic coefficient (0 for free-surface water)", 0, 2)}});
+}
