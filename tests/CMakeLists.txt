@@ -1,1 +1,50 @@
+# Test suite: GoogleTest through CTest, labels unit, regression, stability, install.
+set(FLUMEN_TEST_DEFINITIONS
+  FLUMEN_BINARY="$<TARGET_FILE:flumen>"
+  FLUMEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FLUMEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  FLUMEN_PLUGIN_BUILD_DIR="${FLUMEN_PLUGIN_OUTPUT_DIR}"
+  FLUMEN_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_plugins")
 
+function(flumen_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE flumen::core GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE ${FLUMEN_TEST_DEFINITIONS})
+  target_compile_options(${name} PRIVATE ${FLUMEN_WARNINGS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_dependencies(${name} flumen flumen_kernels flumen_eos flumen_fluid flumen_viscosity
+                   flumen_boundaries flumen_integrators flumen_probes)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS ${label}
+    ENVIRONMENT "FLUMEN_PLUGIN_PATH=;GTEST_COLOR=no")
+endfunction()
+
+# Plugins used only by tests: a wrong ABI number, and a manifest whose library is missing.
+add_library(flumen_test_wrong_abi MODULE plugins/wrong_abi_plugin.cpp)
+target_link_libraries(flumen_test_wrong_abi PRIVATE flumen::core)
+target_compile_definitions(flumen_test_wrong_abi PRIVATE FLUMEN_PLUGIN_ABI=999)
+set_target_properties(flumen_test_wrong_abi PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
+configure_file(plugins/wrong_abi.manifest.json ${CMAKE_CURRENT_BINARY_DIR}/test_plugins/wrong_abi.manifest.json COPYONLY)
+configure_file(plugins/missing_library.manifest.json ${CMAKE_CURRENT_BINARY_DIR}/test_plugins/missing_library.manifest.json COPYONLY)
+
+flumen_test(unit_tests unit
+  unit/cell_linked_list_test.cpp
+  unit/parameters_test.cpp
+  unit/particle_store_test.cpp
+  plugins/kernel_properties_test.cpp
+  plugins/equation_of_state_test.cpp
+  plugins/integrator_test.cpp)
+flumen_test(cli_tests unit unit/cli_errors_test.cpp unit/cli_commands_test.cpp)
+add_dependencies(cli_tests flumen_test_wrong_abi)
+flumen_test(regression_tests regression regression/dambreak2d_test.cpp)
+set_tests_properties(regression_tests PROPERTIES TIMEOUT 1500)
+
+# Out-of-tree plugin: install the core to a temporary prefix, build examples/ against it.
+add_test(NAME example_plugin_out_of_tree
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/example_plugin
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/example_plugin_test.cmake)
+set_tests_properties(example_plugin_out_of_tree PROPERTIES LABELS install TIMEOUT 900)

@@ -90,8 +90,10 @@ class SimulationImpl final : public Simulation {
   Plan plan() const override;
   RunSummary run(const RunOptions& options) override;
   std::uint64_t state_hash() const override;
+  ParticleSnapshot snapshot() const override;
 
  private:
+  std::vector<std::size_t> id_order() const;
   struct StageEntry {
     Stage<D> stage;
     std::string component;
@@ -525,11 +527,35 @@ double SimulationImpl<D>::total_energy() const {
 }
 
 template <int D>
-std::uint64_t SimulationImpl<D>::state_hash() const {
+std::vector<std::size_t> SimulationImpl<D>::id_order() const {
   std::vector<std::size_t> idx(particles_.size());
   std::iota(idx.begin(), idx.end(), 0);
   std::sort(idx.begin(), idx.end(),
             [&](std::size_t a, std::size_t b) { return particles_.id()[a] < particles_.id()[b]; });
+  return idx;
+}
+
+template <int D>
+ParticleSnapshot SimulationImpl<D>::snapshot() const {
+  ParticleSnapshot s;
+  s.time = time_;
+  for (std::size_t i : id_order()) {
+    s.id.push_back(particles_.id()[i]);
+    s.kind.push_back(particles_.kind()[i]);
+    std::array<double, 3> x{0, 0, 0}, u{0, 0, 0};
+    for (int k = 0; k < D; ++k) x[k] = particles_.position()[i][k], u[k] = particles_.velocity()[i][k];
+    s.position.push_back(x);
+    s.velocity.push_back(u);
+    s.density.push_back(particles_.density()[i]);
+    s.pressure.push_back(particles_.pressure()[i]);
+    s.mass.push_back(particles_.mass()[i]);
+  }
+  return s;
+}
+
+template <int D>
+std::uint64_t SimulationImpl<D>::state_hash() const {
+  const auto idx = id_order();
   std::uint64_t h = 14695981039346656037ull;
   for (std::size_t i : idx) {
     h = fnv1a(&particles_.id()[i], sizeof(std::uint64_t), h);

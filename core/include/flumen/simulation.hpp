@@ -1,6 +1,7 @@
 // A run of a validated scene: construction (validation, plugins), plan, run and benchmark.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -51,6 +52,15 @@ struct RunSummary {
   std::string out_dir;
 };
 
+// The particle state in id order (vectors padded to 3 components), for tests and tools.
+struct ParticleSnapshot {
+  std::vector<std::uint64_t> id;
+  std::vector<std::uint8_t> kind;
+  std::vector<std::array<double, 3>> position, velocity;
+  std::vector<double> density, pressure, mass;
+  double time = 0;
+};
+
 // Dimension-independent face of Simulation<D>.
 class Simulation {
  public:
@@ -64,6 +74,7 @@ class Simulation {
   // SimulationError (summary.json records the failure).
   virtual RunSummary run(const RunOptions& options) = 0;
   virtual std::uint64_t state_hash() const = 0;
+  virtual ParticleSnapshot snapshot() const = 0;
 };
 
 // 64-bit FNV-1a over bytes, used for state hashes.

@@ -1,0 +1,47 @@
+# Installs flumen to a temporary prefix, builds examples/body_force against it with
+# find_package(flumen), loads the plugin from a scene and checks its physical effect:
+# one particle under a = (2, 0) m/s^2 and no gravity moves x(t) = x0 + a t^2 / 2.
+set(prefix "${WORK_DIR}/prefix")
+file(REMOVE_RECURSE "${WORK_DIR}")
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(last_output "${out}${err}" PARENT_SCOPE)
+endfunction()
+run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
+run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/body_force" -B "${WORK_DIR}/build"
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
+run(${CMAKE_COMMAND} --build "${WORK_DIR}/build")
+run(${CMAKE_COMMAND} -E env FLUMEN_PLUGIN_PATH= "${prefix}/bin/flumen" plugins --plugin-path "${WORK_DIR}/build")
+if(NOT last_output MATCHES "body_force.constant")
+  message(FATAL_ERROR "the example plugin is not listed:\n${last_output}")
+endif()
+run(${CMAKE_COMMAND} -E env FLUMEN_PLUGIN_PATH= "${prefix}/bin/flumen" run "${SOURCE_DIR}/examples/body_force/scene.json"
+    --plugin-path "${WORK_DIR}/build" --out "${WORK_DIR}/out" --log-level warn)
+# probes/front.csv: t, x_front with x_front = x + dp/2; x0 = dp/2 so x_front(t) = dp + t^2.
+file(STRINGS "${WORK_DIR}/out/probes/front.csv" rows)
+list(LENGTH rows n)
+if(n LESS 6)
+  message(FATAL_ERROR "expected 6 samples in front.csv, got ${n}")
+endif()
+list(GET rows -1 last)
+string(REPLACE "," ";" fields "${last}")
+list(GET fields 0 t)
+list(GET fields 1 x)
+# CMake has no floating point: compare in micrometres as integers (x = 0.26 m at t = 0.5 s).
+string(REGEX MATCH "^0\\.5" t_ok "${t}")
+if(NOT t_ok)
+  message(FATAL_ERROR "last sample at t = ${t}, expected 0.5")
+endif()
+math(EXPR dummy "0")
+string(REGEX REPLACE "^0\\.([0-9]+)$" "\\1" digits "${x}")
+string(SUBSTRING "${digits}000000000" 0 9 nano)
+string(REGEX REPLACE "^0+" "" nano "${nano}")
+# expected x_front = 0.01 + 0.5^2 = 0.26 m = 260000000 nm; tolerance 1 nm.
+math(EXPR diff "${nano} - 260000000")
+if(diff GREATER 1 OR diff LESS -1)
+  message(FATAL_ERROR "x_front(0.5 s) = ${x} m, expected 0.26 m (x0 + a t^2/2): the body force had the wrong effect")
+endif()
+message(STATUS "example plugin: x_front(0.5 s) = ${x} m, expected 0.26 m")

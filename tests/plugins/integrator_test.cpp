@@ -1,0 +1,47 @@
+// Symplectic integrator: a free particle under gravity follows the exact parabola.
+#include <gtest/gtest.h>
+
+#include "flumen/simulation.hpp"
+#include "test_support.hpp"
+
+namespace flumen {
+namespace {
+
+TEST(SymplecticIntegrator, FreeFallIsExactForConstantForce) {
+  // Given one fluid particle with an initial velocity, gravity only, a fixed dt,
+  const nlohmann::json scene_json = nlohmann::json::parse(R"({
+    "dimension": 2,
+    "fluid": {"gravity": [0, -9.81]},
+    "discretisation": {"spacing": 0.01},
+    "domain": {"min": [-10, -10], "max": [10, 10]},
+    "geometry": [{"type": "fluid_box", "min": [0, 0], "max": [0.01, 0.01],
+                  "hydrostatic": false, "velocity": [1.5, 2.0]}],
+    "kernel": {"type": "kernel.cubic_spline"},
+    "eos": {"type": "eos.tait", "sound_speed": 10},
+    "integrator": {"type": "integrator.symplectic", "fixed_time_step": 0.001},
+    "run": {"end_time": 0.5},
+    "output": {"frame_interval": 0}
+  })");
+  test::TempDir dir;
+  test::write_text(dir.file("free.json"), scene_json.dump());
+  const Scene scene = load_scene(dir.file("free.json"));
+  PluginCatalog catalog({FLUMEN_PLUGIN_BUILD_DIR});
+  auto sim = Simulation::create(scene, catalog);
+  // When it runs 500 steps,
+  RunOptions o;
+  o.write_output = false;
+  o.progress = false;
+  const auto summary = sim->run(o);
+  // Then x(t) = x0 + u0 t + g t^2 / 2 and u = u0 + g t to round-off.
+  const auto s = sim->snapshot();
+  const double t = s.time;
+  EXPECT_EQ(summary.steps, 500);
+  EXPECT_NEAR(t, 0.5, 1e-12);
+  EXPECT_NEAR(s.position[0][0], 0.005 + 1.5 * t, 1e-12);
+  EXPECT_NEAR(s.position[0][1], 0.005 + 2.0 * t - 0.5 * 9.81 * t * t, 1e-12);
+  EXPECT_NEAR(s.velocity[0][1], 2.0 - 9.81 * t, 1e-12);
+  EXPECT_DOUBLE_EQ(s.density[0], 1000.0);
+}
+
+}  // namespace
+}  // namespace flumen

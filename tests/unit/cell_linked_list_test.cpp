@@ -1,0 +1,98 @@
+// Cell-linked-list neighbour pairs against brute force (PHYSICS.md 4.8).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include "flumen/cell_linked_list.hpp"
+#include "flumen/kernel.hpp"
+
+namespace flumen {
+namespace {
+
+// A kernel that returns r itself as W, so the cached values can be checked.
+class DistanceKernel final : public Kernel {
+ public:
+  double support_factor() const override { return 1; }
+  double value(double r, double) const override { return r; }
+  double gradient_factor(double, double) const override { return -1; }
+  void evaluate(std::span<const double> r, double, std::span<double> w,
+                std::span<double> f) const override {
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      const double rk = r[k];
+      w[k] = rk;
+      f[k] = -1;
+    }
+  }
+};
+
+template <int D>
+std::vector<Vec<D>> random_points(std::size_t n, double extent, double radius, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, extent);
+  std::vector<Vec<D>> x(n);
+  for (auto& p : x)
+    for (int k = 0; k < D; ++k) p[k] = u(rng);
+  // Pairs exactly at the support radius along an axis (exactly representable), and duplicates.
+  for (std::size_t k = 0; k + 1 < n / 10; k += 2) {
+    x[k + 1] = x[k];
+    x[k + 1][0] = x[k][0] + radius;
+  }
+  x[n - 1] = x[n - 2];
+  return x;
+}
+
+template <int D>
+void check_against_brute_force(unsigned seed) {
+  // Given random particles in a box (with pairs at exactly r = radius and a duplicate),
+  const double radius = 0.125, extent = 1.0;
+  const auto x = random_points<D>(D == 2 ? 3000 : 4000, extent, radius, seed);
+  CellLinkedList<D> cells;
+  cells.configure(Vec<D>::Constant(-0.2), Vec<D>::Constant(1.4), radius);
+  // When the list is built,
+  cells.build(x);
+  NeighbourList nl;
+  DistanceKernel kernel;
+  cells.find_neighbours(x, radius, kernel, 1.0, nl);
+  // Then every particle's neighbours equal the brute-force set {j != i : r_ij <= radius}.
+  std::size_t at_radius = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    std::set<std::uint32_t> brute;
+    for (std::size_t j = 0; j < x.size(); ++j)
+      if (j != i && (x[i] - x[j]).squaredNorm() <= radius * radius) {
+        brute.insert(static_cast<std::uint32_t>(j));
+        if ((x[i] - x[j]).squaredNorm() == radius * radius) ++at_radius;
+      }
+    std::set<std::uint32_t> found(nl.j.begin() + nl.begin(i), nl.j.begin() + nl.end(i));
+    ASSERT_EQ(found.size(), nl.end(i) - nl.begin(i)) << "duplicate pair for particle " << i;
+    ASSERT_EQ(found, brute) << "particle " << i;
+    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k)
+      ASSERT_DOUBLE_EQ(nl.w[k], (x[i] - x[nl.j[k]]).norm());
+  }
+  EXPECT_GT(at_radius, 10u) << "the set must contain pairs exactly at the support radius";
+  // And the order is a permutation sorted by cell.
+  auto order = cells.order();
+  std::vector<std::uint32_t> sorted(order.begin(), order.end());
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], k);
+}
+
+TEST(CellLinkedList, MatchesBruteForce2D) { check_against_brute_force<2>(1); }
+TEST(CellLinkedList, MatchesBruteForce3D) { check_against_brute_force<3>(2); }
+
+TEST(CellLinkedList, ParticlesOutsideTheBoxAreBinnedAtTheEdge) {
+  // Given a particle beyond the configured box, binning must not fail or lose it.
+  std::vector<Vec<2>> x = {Vec<2>(0.5, 0.5), Vec<2>(5.0, -3.0), Vec<2>(0.55, 0.5)};
+  CellLinkedList<2> cells;
+  cells.configure(Vec<2>(0, 0), Vec<2>(1, 1), 0.1);
+  cells.build(x);
+  NeighbourList nl;
+  DistanceKernel kernel;
+  cells.find_neighbours(x, 0.1, kernel, 1.0, nl);
+  EXPECT_EQ(nl.end(0) - nl.begin(0), 1u);
+  EXPECT_EQ(nl.end(1) - nl.begin(1), 0u);
+}
+
+}  // namespace
+}  // namespace flumen

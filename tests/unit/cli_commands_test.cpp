@@ -1,0 +1,99 @@
+// The flumen command: version, plugins, describe, plan, run output, determinism.
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "test_support.hpp"
+
+namespace flumen {
+namespace {
+
+using test::run_flumen;
+const std::string kScene = std::string(FLUMEN_SOURCE_DIR) + "/configs/dambreak2d.json";
+
+TEST(CliCommands, VersionAndPlugins) {
+  const auto v = run_flumen("--version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.output.find("flumen 0."), std::string::npos) << v.output;
+  const auto p = run_flumen("plugins");
+  EXPECT_EQ(p.exit_code, 0);
+  for (const char* name : {"kernel.cubic_spline", "kernel.gaussian", "kernel.wendland_c2", "eos.tait",
+                           "fluid.continuity", "fluid.momentum", "viscosity.artificial", "boundary.dynamic",
+                           "integrator.symplectic", "probe.front"})
+    EXPECT_NE(p.output.find(name), std::string::npos) << name;
+}
+
+TEST(CliCommands, DescribePrintsTheParameterTable) {
+  const auto r = run_flumen("describe viscosity.artificial");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(alpha\s+number\s+-\s+0\.1\s+\[0, 1\])"))) << r.output;
+  EXPECT_EQ(run_flumen("describe viscosity.artifical").exit_code, 2);
+}
+
+TEST(CliCommands, PlanListsExactlyTheNamedComponentsInOrder) {
+  const auto r = run_flumen("plan " + kScene);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* lib : {"libflumen_kernels.so", "libflumen_eos.so", "libflumen_fluid.so", "libflumen_viscosity.so",
+                          "libflumen_boundaries.so", "libflumen_integrators.so", "libflumen_probes.so"})
+    EXPECT_NE(r.output.find(lib), std::string::npos) << lib;
+  // Stages appear in phase order: the clamp before the EOS, the reset before the sums.
+  const std::string stages = r.output.substr(r.output.find("stages, in order"));
+  const auto pos = [&](const char* s) { return stages.find(s); };
+  EXPECT_LT(pos("wall_density_clamp"), pos("equation_of_state"));
+  EXPECT_LT(pos("equation_of_state"), pos("reset_rates"));
+  EXPECT_LT(pos("reset_rates"), pos(" continuity "));
+  EXPECT_LT(pos("pressure_gradient"), pos("front:front"));
+  // A scene without artificial viscosity loads no viscosity library and has no viscous_rate field.
+  const auto r2 = run_flumen("plan " + kScene + " --set 'components=[{\"type\":\"fluid.continuity\"},"
+                             "{\"type\":\"fluid.momentum\"},{\"type\":\"boundary.dynamic\"}]'");
+  ASSERT_EQ(r2.exit_code, 0) << r2.output;
+  EXPECT_EQ(r2.output.find("libflumen_viscosity.so"), std::string::npos);
+  EXPECT_EQ(r2.output.find("viscous_rate"), std::string::npos);
+}
+
+TEST(CliCommands, RunWritesFramesCollectionProbesAndSummary) {
+  test::TempDir out;
+  const auto r = run_flumen("run " + kScene + " --out " + out.path().string() +
+                            " --set run.max_steps=100 --set output.frame_interval=0.0005");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("output written to " + out.path().string()), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(out.file("frames/frame_000000.vtp")));
+  EXPECT_TRUE(std::filesystem::exists(out.file("frames/frame_000001.vtp")));
+  std::ifstream pvd(out.file("particles.pvd"));
+  std::string text((std::istreambuf_iterator<char>(pvd)), {});
+  EXPECT_NE(text.find("file=\"frames/frame_000001.vtp\""), std::string::npos);
+  std::ifstream vtp(out.file("frames/frame_000001.vtp"));
+  std::string frame((std::istreambuf_iterator<char>(vtp)), {});
+  for (const char* name : {"Name=\"position\"", "Name=\"velocity\"", "Name=\"density\"", "Name=\"pressure\"",
+                           "Name=\"kind\"", "Name=\"id\"", "format=\"binary\""})
+    EXPECT_NE(frame.find(name), std::string::npos) << name;
+  std::ifstream front(out.file("probes/front.csv"));
+  std::string header;
+  std::getline(front, header);
+  EXPECT_EQ(header, "t,x_front");
+  const auto s = test::read_json(out.file("summary.json"));
+  EXPECT_EQ(s["status"], "completed");
+  EXPECT_EQ(s["steps"], 100);
+  EXPECT_EQ(s["particles"]["fluid"], 3200);
+  EXPECT_EQ(s["components"].size(), 8u);
+  EXPECT_EQ(s["state_hash"].get<std::string>().size(), 16u);
+  // Mass of fluid particles is constant: they are neither created nor destroyed.
+  EXPECT_EQ(s["mass"]["start"], s["mass"]["end"]);
+  for (const char* key : {"wall_time_s", "particle_steps_per_second", "energy", "libraries", "scene"})
+    EXPECT_TRUE(s.contains(key)) << key;
+}
+
+TEST(CliCommands, SameStateHashForOneAndTwoThreads) {
+  std::string hashes[2];
+  for (int threads = 1; threads <= 2; ++threads) {
+    test::TempDir out;
+    const auto r = run_flumen("run " + kScene + " --out " + out.path().string() + " --threads " +
+                              std::to_string(threads) + " --set run.max_steps=300 --set output.frame_interval=0");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    hashes[threads - 1] = test::read_json(out.file("summary.json"))["state_hash"];
+  }
+  EXPECT_EQ(hashes[0], hashes[1]);
+}
+
+}  // namespace
+}  // namespace flumen

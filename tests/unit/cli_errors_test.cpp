@@ -1,0 +1,148 @@
+// Bad input: one clear message naming the place, a non-zero exit, and nothing lost.
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace flumen {
+namespace {
+
+using test::run_flumen;
+
+struct BadScene {
+  test::TempDir dir;
+  std::string path;
+  explicit BadScene(const nlohmann::json& scene) : path(dir.file("scene.json")) {
+    test::write_text(path, scene.dump(2));
+  }
+};
+
+void expect_error(const test::CommandResult& r, const std::string& fragment) {
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(fragment), std::string::npos) << "expected '" << fragment << "' in:\n" << r.output;
+  // One message: a single line starting with "flumen: error:".
+  EXPECT_EQ(r.output.rfind("flumen: error: ", 0), 0u) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+}
+
+TEST(CliErrors, MalformedJsonNamesLineAndColumn) {
+  test::TempDir dir;
+  const auto path = dir.file("broken.json");
+  test::write_text(path, "{\n  \"dimension\": 2,\n  \"fluid\": { \"density\": 1000,, }\n}\n");
+  expect_error(run_flumen("plan " + path), path + ":3:30: malformed JSON");
+}
+
+TEST(CliErrors, UnknownKeyNamesJsonPath) {
+  auto s = test::dambreak_scene();
+  s["fluid"]["densty"] = 1000;
+  BadScene b(s);
+  expect_error(run_flumen("plan " + b.path), b.path + ":/fluid/densty: unknown key; allowed keys: density, gravity");
+}
+
+TEST(CliErrors, WrongTypeNamesJsonPathAndExpectedType) {
+  BadScene b(test::dambreak_scene());
+  expect_error(run_flumen("plan " + b.path + " --set discretisation.spacing=abc"),
+               b.path + ":/discretisation/spacing: \"abc\" is a string, expected a number");
+}
+
+TEST(CliErrors, OutOfRangeNamesPathRangeAndComponent) {
+  auto s = test::dambreak_scene();
+  s["components"][2]["alpha"] = 3.0;
+  BadScene b(s);
+  expect_error(run_flumen("run " + b.path),
+               b.path + ":/components/2/alpha: 3.0 is outside [0, 1] (viscosity.artificial)");
+}
+
+TEST(CliErrors, UnknownComponentListsKnownOnesAndSuggests) {
+  auto s = test::dambreak_scene();
+  s["kernel"]["type"] = "kernel.cubic_splin";
+  BadScene b(s);
+  const auto r = run_flumen("plan " + b.path);
+  expect_error(r, b.path + ":/kernel/type: unknown component 'kernel.cubic_splin'; known kernel components: ");
+  EXPECT_NE(r.output.find("kernel.wendland_c2"), std::string::npos);
+  EXPECT_NE(r.output.find("did you mean 'kernel.cubic_spline'?"), std::string::npos);
+}
+
+TEST(CliErrors, MissingPluginLibraryNamesTheFile) {
+  auto s = test::dambreak_scene();
+  s["kernel"]["type"] = "kernel.missing_library";
+  BadScene b(s);
+  expect_error(run_flumen("plan " + b.path + " --plugin-path " FLUMEN_TEST_PLUGIN_DIR),
+               "libflumen_test_not_built.so: plugin library not found");
+}
+
+TEST(CliErrors, AbiMismatchIsRefusedBeforeRegistration) {
+  auto s = test::dambreak_scene();
+  s["kernel"]["type"] = "kernel.wrong_abi";
+  BadScene b(s);
+  const auto r = run_flumen("plan " + b.path + " --plugin-path " FLUMEN_TEST_PLUGIN_DIR);
+  expect_error(r, "libflumen_test_wrong_abi.so: plugin ABI 999 does not match the core's ABI");
+  EXPECT_NE(r.output.find(":/kernel/type: "), std::string::npos) << r.output;
+}
+
+TEST(CliErrors, MissingSceneFile) {
+  expect_error(run_flumen("run /nonexistent/scene.json"), "/nonexistent/scene.json: cannot open scene file");
+}
+
+TEST(CliErrors, WrongKindOfComponentInASection) {
+  auto s = test::dambreak_scene();
+  s["kernel"]["type"] = "eos.tait";
+  BadScene b(s);
+  expect_error(run_flumen("plan " + b.path), ":/kernel/type: 'eos.tait' is a eos component, expected a kernel");
+}
+
+TEST(CliErrors, RejectedSceneLeavesEarlierResultsIntact) {
+  // Given an output folder holding an earlier run's results,
+  test::TempDir out;
+  std::filesystem::create_directories(out.path() / "frames");
+  test::write_text(out.file("summary.json"), "{\"earlier\": true}\n");
+  test::write_text(out.file("frames/frame_000000.vtp"), "earlier frame\n");
+  auto s = test::dambreak_scene();
+  s["discretisation"]["smoothing_ratio"] = -1;
+  BadScene b(s);
+  // When a scene that fails validation is run into it,
+  expect_error(run_flumen("run " + b.path + " --out " + out.path().string()),
+               ":/discretisation/smoothing_ratio: -1 is outside [0.5, 4]");
+  // Then the folder holds exactly what it held before.
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(out.path()))
+    files.push_back(std::filesystem::relative(e.path(), out.path()).string());
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"frames", "frames/frame_000000.vtp", "summary.json"}));
+  std::ifstream in(out.file("summary.json"));
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(text, "{\"earlier\": true}\n");
+}
+
+TEST(CliErrors, NonFiniteStateStopsWithStepParticleAndField) {
+  // Given the dam break with a time step 40 times the stable one,
+  BadScene b(test::dambreak_scene());
+  test::TempDir out;
+  const auto r = run_flumen("run " + b.path + " --out " + out.path().string() +
+                            " --set integrator.fixed_time_step=0.001 --set output.frame_interval=0.001"
+                            " --log-level warn");
+  // Then the run stops with exit code 3 and names step, particle and field,
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("flumen: error: run stopped: step "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("particle id "), std::string::npos) << r.output;
+  const bool names_field = r.output.find("non-finite") != std::string::npos ||
+                           r.output.find("left the domain") != std::string::npos;
+  EXPECT_TRUE(names_field) << r.output;
+  // And the frames written before are complete and listed in the collection.
+  const auto summary = test::read_json(out.file("summary.json"));
+  EXPECT_EQ(summary["status"].get<std::string>().rfind("failed: step ", 0), 0u);
+  std::ifstream pvd(out.file("particles.pvd"));
+  std::string text((std::istreambuf_iterator<char>(pvd)), {});
+  EXPECT_NE(text.find("</VTKFile>"), std::string::npos);
+  std::size_t frames = 0;
+  for (const auto& e : std::filesystem::directory_iterator(out.path() / "frames")) {
+    std::ifstream f(e.path());
+    std::string vtp((std::istreambuf_iterator<char>(f)), {});
+    EXPECT_NE(vtp.find("</VTKFile>"), std::string::npos) << e.path();
+    EXPECT_EQ(e.path().extension(), ".vtp");
+    ++frames;
+  }
+  EXPECT_GE(frames, 1u);
+}
+
+}  // namespace
+}  // namespace flumen
