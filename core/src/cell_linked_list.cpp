@@ -47,22 +47,30 @@ void CellLinkedList<D>::build(std::span<const Vec<D>> x) {
   for (std::size_t i = 0; i < n; ++i) order_[cursor_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
+namespace {
+// Fixed blocks (independent of the thread count), so results are deterministic.
+constexpr std::size_t kBlock = 512;
+}  // namespace
+
 template <int D>
 void CellLinkedList<D>::find_neighbours(std::span<const Vec<D>> x, double radius,
                                         const Kernel& kernel, double h,
                                         NeighbourList& out) const {
+  // Two scans of the candidates (count, then fill) keep memory at the pairs
+  // themselves; with a Verlet skin the list is rebuilt only every few steps.
   const std::size_t n = x.size();
+  const std::size_t n_blocks = (n + kBlock - 1) / kBlock;
   const double r2max = radius * radius;
   out.offset.resize(n + 1);
   out.offset[0] = 0;
-  // Pass 1: count.
-  for_each_particle(n, [&](std::size_t i) {
-    std::uint32_t count = 0;
-    const Vec<D> xi = x[i];
-    for_each_candidate(xi, [&](std::uint32_t j) {
-      if (j != i && (xi - x[j]).squaredNorm() <= r2max) ++count;
-    });
-    out.offset[i + 1] = count;
+  tbb::parallel_for(std::size_t(0), n_blocks, [&](std::size_t b) {
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) {
+      std::uint32_t count = 0;
+      const Vec<D> xi = x[i];
+      for_each_candidate(xi, [&](std::uint32_t j) { count += (xi - x[j]).squaredNorm() <= r2max && j != i; });
+      out.offset[i + 1] = count;
+    }
   });
   for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
   const std::size_t pairs = out.offset[n];
@@ -73,25 +81,44 @@ void CellLinkedList<D>::find_neighbours(std::span<const Vec<D>> x, double radius
     out.w.resize(cap);
     out.f.resize(cap);
   }
-  // Pass 2: fill j and r (in w), then evaluate the kernel over the block's pairs.
-  for_each_block(n, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
+  tbb::parallel_for(std::size_t(0), n_blocks, [&](std::size_t b) {
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) {
       std::size_t k = out.offset[i];
       const Vec<D> xi = x[i];
       for_each_candidate(xi, [&](std::uint32_t j) {
-        if (j == i) return;
         const double r2 = (xi - x[j]).squaredNorm();
-        if (r2 <= r2max) {
+        if (r2 <= r2max && j != i) {
           out.j[k] = j;
           out.w[k] = std::sqrt(r2);
           ++k;
         }
       });
     }
-    const std::size_t p0 = out.offset[b], p1 = out.offset[e];
-    std::span<const double> r(out.w.data() + p0, p1 - p0);
-    kernel.evaluate(r, h, std::span<double>(out.w.data() + p0, p1 - p0),
+    const std::size_t p0 = out.offset[b * kBlock], p1 = out.offset[end];
+    // r is read from w and overwritten element by element (allowed by Kernel::evaluate).
+    kernel.evaluate(std::span<const double>(out.w.data() + p0, p1 - p0), h,
+                    std::span<double>(out.w.data() + p0, p1 - p0),
                     std::span<double>(out.f.data() + p0, p1 - p0));
+  });
+}
+
+template <int D>
+void CellLinkedList<D>::refresh_pairs(std::span<const Vec<D>> x, const Kernel& kernel, double h,
+                                      NeighbourList& nl) {
+  const std::size_t n = x.size();
+  const std::size_t n_blocks = (n + kBlock - 1) / kBlock;
+  tbb::parallel_for(std::size_t(0), n_blocks, [&](std::size_t b) {
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) {
+      const Vec<D> xi = x[i];
+      for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) nl.w[k] = (xi - x[nl.j[k]]).norm();
+    }
+    const std::size_t p0 = nl.offset[b * kBlock], p1 = nl.offset[end];
+    // r is read from w and overwritten element by element (allowed by Kernel::evaluate).
+    kernel.evaluate(std::span<const double>(nl.w.data() + p0, p1 - p0), h,
+                    std::span<double>(nl.w.data() + p0, p1 - p0),
+                    std::span<double>(nl.f.data() + p0, p1 - p0));
   });
 }
 

@@ -206,6 +206,9 @@ const Schema& discretisation_schema() {
   static const Schema s = {
       required(number("spacing", 0, "m", "initial particle spacing dp", 1e-9, 1e6)),
       number("smoothing_ratio", 1.3, "-", "h/dp, smoothing length over spacing", 0.5, 4.0),
+      number("neighbour_skin", 0.2, "-",
+             "Verlet skin of the neighbour list, in units of h; the list is rebuilt when a particle "
+             "has moved skin/2; 0: rebuild at every rate evaluation", 0, 2.0),
   };
   return s;
 }
@@ -250,7 +253,7 @@ const Schema& run_schema() {
   static const Schema s = {
       required(number("end_time", 0, "s", "simulated time to reach", 0, 1e9)),
       integer("max_steps", 0, "stop after this many steps; 0: no limit", 0, 1000000000L),
-      integer("reorder_interval", 1, "steps between reorderings of particles by cell", 1, 1000000),
+      integer("reorder_interval", 1, "reorder particles by cell at most every this many steps (and only when the neighbour list is rebuilt)", 1, 1000000),
       number("progress_interval", 2, "s", "wall-clock seconds between progress lines", 0, 1e6),
   };
   return s;

@@ -138,6 +138,12 @@ class SimulationImpl final : public Simulation {
   bool write_probes_ = true;
   double time_ = 0, dt_ = 0, neighbour_seconds_ = 0;
   long step_ = 0;
+  // Verlet list: positions at the last build, skin (m), and whether indices changed.
+  std::vector<Vec<D>> reference_positions_;
+  double skin_ = 0;
+  bool list_stale_ = true;
+  long list_builds_ = 0;
+  bool list_outdated() const;
 };
 
 template <int D>
@@ -299,7 +305,8 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
         throw InputError(scene_error(file, "/domain",
                                      "particle at " + format_vec<D>(particles_.position()[i]) +
                                          " lies outside the domain; enlarge it"));
-  cells_.configure(domain_lo_, domain_hi_, constants_.support_radius);
+  skin_ = disc.number("neighbour_skin") * constants_.smoothing_length;
+  cells_.configure(domain_lo_, domain_hi_, constants_.support_radius + skin_);
 
   // Core stages: the equation of state (state phase) and the reset of the rates to
   // gravity (rates phase), then what the components contribute.
@@ -429,12 +436,33 @@ void SimulationImpl<D>::run_phase(Phase phase, double time) {
 }
 
 template <int D>
+bool SimulationImpl<D>::list_outdated() const {
+  if (list_stale_ || skin_ <= 0) return true;
+  // Rebuild once some particle has moved half the skin: no pair can then have
+  // crossed into the support unseen (Verlet 1967).
+  const auto x = particles_.position();
+  const double limit = 0.25 * skin_ * skin_;
+  const double d2 = reduce_max(x.size(), 0.0, [&](std::size_t i) {
+    return (x[i] - reference_positions_[i]).squaredNorm();
+  });
+  return d2 > limit;
+}
+
+template <int D>
 void SimulationImpl<D>::evaluate_rates(double time) {
   run_phase(Phase::boundary_motion, time);
   const auto t0 = Clock::now();
-  cells_.build(particles_.position());
-  cells_.find_neighbours(particles_.position(), constants_.support_radius, *kernel_,
-                         constants_.smoothing_length, neighbours_);
+  const auto x = particles_.position();
+  if (list_outdated()) {
+    cells_.build(x);
+    cells_.find_neighbours(x, constants_.support_radius + skin_, *kernel_, constants_.smoothing_length,
+                           neighbours_);
+    reference_positions_.assign(x.begin(), x.end());
+    list_stale_ = false;
+    ++list_builds_;
+  } else {
+    CellLinkedList<D>::refresh_pairs(x, *kernel_, constants_.smoothing_length, neighbours_);
+  }
   neighbour_seconds_ += seconds_since(t0);
   run_phase(Phase::state, time);
   run_phase(Phase::rates, time);
@@ -636,6 +664,7 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   // Initial state: pressure from the EOS (and any boundary state) before frame 0.
   cells_.build(particles_.position());
   particles_.permute(cells_.order());
+  list_stale_ = true;
   evaluate_rates(time_);
   run_phase(Phase::observe, time_);
   write_frame();
@@ -643,15 +672,21 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   s.energy_start = total_energy();
   s.min_dt = INFINITY;
   double next_frame = frame_interval_;
+  // Stage times count the time loop only, not the initial evaluation.
+  for (auto& st : stages_) st.seconds = 0;
+  neighbour_seconds_ = 0;
+  list_builds_ = 0;
   const auto wall0 = Clock::now();
   auto last_progress = wall0;
   long last_progress_step = 0;
   try {
     while (time_ < end_time_ * (1 - 1e-12) && (max_steps == 0 || step_ < max_steps)) {
-      if (step_ % reorder_interval_ == 0) {
+      if (step_ % reorder_interval_ == 0 && list_outdated()) {
+        // Reorder by cell only when the neighbour list must be rebuilt anyway.
         const auto t0 = Clock::now();
         cells_.build(particles_.position());
         particles_.permute(cells_.order());
+        list_stale_ = true;
         neighbour_seconds_ += seconds_since(t0);
       }
       ictx.time = time_;
@@ -692,6 +727,7 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   s.mass_end = total_mass();
   s.energy_end = total_energy();
   s.state_hash = state_hash();
+  s.neighbour_list_builds = list_builds_;
   s.stage_times.push_back({"neighbours (core)", neighbour_seconds_});
   double in_stages = neighbour_seconds_;
   for (const auto& st : stages_) {
@@ -719,6 +755,8 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
     for (const auto& l : libraries_) j["libraries"].push_back(l->path);
     j["particles"] = {{"total", s.particles}, {"fluid", s.fluid_particles}, {"wall", s.particles - s.fluid_particles}};
     j["steps"] = s.steps;
+    j["neighbour_list_builds"] = s.neighbour_list_builds;
+    j["neighbours_per_particle"] = s.neighbours_per_particle;
     j["end_time"] = s.end_time;
     j["wall_time_s"] = s.wall_seconds;
     j["particle_steps_per_second"] = s.particle_steps_per_second;

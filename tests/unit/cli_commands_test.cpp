@@ -97,3 +97,18 @@ TEST(CliCommands, SameStateHashForOneAndTwoThreads) {
 
 }  // namespace
 }  // namespace flumen
+
+namespace flumen {
+namespace {
+
+TEST(CliCommands, ComponentDocsMatchTheSchemas) {
+  // docs/components.md is the output of `flumen describe all`: regenerate it when a schema changes.
+  const auto r = test::run_flumen("describe all");
+  ASSERT_EQ(r.exit_code, 0);
+  std::ifstream in(std::string(FLUMEN_SOURCE_DIR) + "/docs/components.md");
+  std::string doc((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(doc, r.output) << "run: flumen describe all > docs/components.md";
+}
+
+}  // namespace
+}  // namespace flumen

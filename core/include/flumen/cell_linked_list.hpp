@@ -33,6 +33,11 @@ class CellLinkedList {
   void find_neighbours(std::span<const Vec<D>> x, double radius, const Kernel& kernel, double h,
                        NeighbourList& out) const;
 
+  // Recomputes w and f of the existing pairs from current positions (for a list
+  // built with a skin: pairs beyond the support get w = f = 0).
+  static void refresh_pairs(std::span<const Vec<D>> x, const Kernel& kernel, double h,
+                            NeighbourList& list);
+
   // Calls f(j) for every particle j in the cells around point p (candidates only).
   template <class F>
   void for_each_candidate(const Vec<D>& p, F&& f) const {
@@ -63,6 +68,7 @@ class CellLinkedList {
   double inv_cell_ = 1;
   std::array<int, 3> n_{1, 1, 1};
   std::vector<std::uint32_t> cell_of_, order_, cell_start_, cursor_;
+
 };
 
 extern template class CellLinkedList<2>;

@@ -17,7 +17,8 @@ class Kernel {
   virtual double value(double r, double h) const = 0;
   // F = (1/r) dW/dr, so that grad_i W_ij = F x_ij (finite as r -> 0).
   virtual double gradient_factor(double r, double h) const = 0;
-  // Batch form: w[k] = W(r[k], h), f[k] = F(r[k], h).
+  // Batch form: w[k] = W(r[k], h), f[k] = F(r[k], h). r and w may be the same storage:
+  // read r[k] before writing w[k].
   virtual void evaluate(std::span<const double> r, double h, std::span<double> w,
                         std::span<double> f) const = 0;
 };

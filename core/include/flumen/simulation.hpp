@@ -47,7 +47,8 @@ struct RunSummary {
   double min_dt = 0, max_dt = 0;
   std::uint64_t state_hash = 0;
   std::size_t particles = 0, fluid_particles = 0;
-  double neighbours_per_particle = 0;
+  double neighbours_per_particle = 0;  // pairs in the list (with skin) per particle
+  long neighbour_list_builds = 0;
   std::vector<StageTime> stage_times;
   std::string out_dir;
 };
