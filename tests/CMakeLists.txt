@@ -4,7 +4,8 @@ set(FLUMEN_TEST_DEFINITIONS
   FLUMEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FLUMEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   FLUMEN_PLUGIN_BUILD_DIR="${FLUMEN_PLUGIN_OUTPUT_DIR}"
-  FLUMEN_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_plugins")
+  FLUMEN_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_plugins"
+  FLUMEN_TEST_DUPLICATE_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_plugins_duplicate")
 
 function(flumen_test name label)
   add_executable(${name} ${ARGN})
@@ -27,6 +28,7 @@ set_target_properties(flumen_test_wrong_abi PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
 configure_file(plugins/wrong_abi.manifest.json ${CMAKE_CURRENT_BINARY_DIR}/test_plugins/wrong_abi.manifest.json COPYONLY)
+configure_file(plugins/duplicate/duplicate.manifest.json ${CMAKE_CURRENT_BINARY_DIR}/test_plugins_duplicate/duplicate.manifest.json COPYONLY)
 configure_file(plugins/missing_library.manifest.json ${CMAKE_CURRENT_BINARY_DIR}/test_plugins/missing_library.manifest.json COPYONLY)
 
 flumen_test(unit_tests unit

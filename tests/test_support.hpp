@@ -21,7 +21,8 @@ struct CommandResult {
 
 // Runs the flumen binary built with the tests, with the build's plugin folder only.
 inline CommandResult run_flumen(const std::string& args) {
-  const std::string cmd = std::string("FLUMEN_PLUGIN_PATH= ") + FLUMEN_BINARY + " " + args + " 2>&1";
+  const std::string cmd =
+      std::string("FLUMEN_PLUGIN_PATH= ") + FLUMEN_BINARY + " " + args + " 2>&1";
   CommandResult r;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
@@ -38,7 +39,8 @@ class TempDir {
  public:
   TempDir() {
     std::random_device rd;
-    path_ = std::filesystem::temp_directory_path() / ("flumen_test_" + std::to_string(rd()) + std::to_string(rd()));
+    path_ = std::filesystem::temp_directory_path() /
+            ("flumen_test_" + std::to_string(rd()) + std::to_string(rd()));
     std::filesystem::create_directories(path_);
   }
   ~TempDir() {

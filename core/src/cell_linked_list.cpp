@@ -44,7 +44,8 @@ void CellLinkedList<D>::build(std::span<const Vec<D>> x) {
   for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
   // Reuse order_ as the fill cursor via a second pass over a copy of the starts.
   cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) order_[cursor_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n; ++i)
+    order_[cursor_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 namespace {
@@ -54,8 +55,7 @@ constexpr std::size_t kBlock = 512;
 
 template <int D>
 void CellLinkedList<D>::find_neighbours(std::span<const Vec<D>> x, double radius,
-                                        const Kernel& kernel, double h,
-                                        NeighbourList& out) const {
+                                        const Kernel& kernel, double h, NeighbourList& out) const {
   // Two scans of the candidates (count, then fill) keep memory at the pairs
   // themselves; with a Verlet skin the list is rebuilt only every few steps.
   const std::size_t n = x.size();
@@ -68,7 +68,8 @@ void CellLinkedList<D>::find_neighbours(std::span<const Vec<D>> x, double radius
     for (std::size_t i = b * kBlock; i < end; ++i) {
       std::uint32_t count = 0;
       const Vec<D> xi = x[i];
-      for_each_candidate(xi, [&](std::uint32_t j) { count += (xi - x[j]).squaredNorm() <= r2max && j != i; });
+      for_each_candidate(
+          xi, [&](std::uint32_t j) { count += (xi - x[j]).squaredNorm() <= r2max && j != i; });
       out.offset[i + 1] = count;
     }
   });

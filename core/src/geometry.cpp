@@ -14,27 +14,31 @@ std::vector<GeometryObject> parse_geometry(const Scene& scene) {
     const std::string path = "/geometry/" + std::to_string(k);
     const auto& o = g[k];
     if (!o.is_object() || !o.contains("type") || !o.at("type").is_string())
-      throw InputError(scene_error(scene.file, path, "expected an object with a \"type\": fluid_box or wall_box"));
+      throw InputError(scene_error(scene.file, path,
+                                   "expected an object with a \"type\": fluid_box or wall_box"));
     const std::string type = o.at("type").get<std::string>();
     const Schema* schema = nullptr;
     if (type == "fluid_box") schema = &fluid_box_schema();
     if (type == "wall_box") schema = &wall_box_schema();
     if (!schema)
-      throw InputError(scene_error(scene.file, path + "/type",
-                                   "unknown geometry type '" + type + "'; known: fluid_box, wall_box"));
+      throw InputError(
+          scene_error(scene.file, path + "/type",
+                      "unknown geometry type '" + type + "'; known: fluid_box, wall_box"));
     GeometryObject obj{type, path,
                        validate_parameters(*schema, o, scene.file, path, type, scene.dimension)};
     const auto& lo = obj.params.vector("min");
     const auto& hi = obj.params.vector("max");
     for (int d = 0; d < scene.dimension; ++d)
       if (!(hi[d] > lo[d]))
-        throw InputError(scene_error(scene.file, path + "/max",
-                                     "max must exceed min along every axis (axis " + std::to_string(d) + ")"));
+        throw InputError(
+            scene_error(scene.file, path + "/max",
+                        "max must exceed min along every axis (axis " + std::to_string(d) + ")"));
     objects.push_back(std::move(obj));
   }
   bool any_fluid = false;
   for (const auto& o : objects) any_fluid |= o.type == "fluid_box";
-  if (!any_fluid) throw InputError(scene_error(scene.file, "/geometry", "the scene has no fluid_box"));
+  if (!any_fluid)
+    throw InputError(scene_error(scene.file, "/geometry", "the scene has no fluid_box"));
   return objects;
 }
 
@@ -59,7 +63,8 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
   std::vector<std::uint8_t> kind;
   for (const auto& o : objects) {
     Vec<D> lo, hi;
-    for (int d = 0; d < D; ++d) lo[d] = o.params.vector("min")[d], hi[d] = o.params.vector("max")[d];
+    for (int d = 0; d < D; ++d)
+      lo[d] = o.params.vector("min")[d], hi[d] = o.params.vector("max")[d];
     if (o.type == "fluid_box") {
       std::array<long, 3> n{1, 1, 1};
       for (int d = 0; d < D; ++d) n[d] = std::lround((hi[d] - lo[d]) / dp);
@@ -83,11 +88,12 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
             u.push_back(v);
             const double depth = top - xi[D - 1];
             rho.push_back(o.params.boolean("hydrostatic") ? eos.density_of(c.density * g * depth)
-                                                         : c.density);
+                                                          : c.density);
             kind.push_back(kFluid);
           }
     } else {
-      const long layers = o.params.integer("layers") > 0 ? o.params.integer("layers") : default_layers;
+      const long layers =
+          o.params.integer("layers") > 0 ? o.params.integer("layers") : default_layers;
       const bool open_top = o.params.boolean("open_top");
       std::array<long, 3> n0{0, 0, 0}, n1{1, 1, 1};
       for (int d = 0; d < D; ++d) {

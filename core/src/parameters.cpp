@@ -9,12 +9,18 @@ namespace flumen {
 
 const char* to_string(ParameterType type) {
   switch (type) {
-    case ParameterType::number: return "number";
-    case ParameterType::integer: return "integer";
-    case ParameterType::boolean: return "boolean";
-    case ParameterType::string: return "string";
-    case ParameterType::choice: return "choice";
-    case ParameterType::vector: return "vector";
+    case ParameterType::number:
+      return "number";
+    case ParameterType::integer:
+      return "integer";
+    case ParameterType::boolean:
+      return "boolean";
+    case ParameterType::string:
+      return "string";
+    case ParameterType::choice:
+      return "choice";
+    case ParameterType::vector:
+      return "vector";
   }
   return "?";
 }
@@ -95,7 +101,8 @@ ParameterSpec required(ParameterSpec spec) {
 
 const ParameterValue& Parameters::at(const std::string& key) const {
   auto it = values_.find(key);
-  if (it == values_.end()) throw InputError("internal: parameter '" + key + "' is not in the schema");
+  if (it == values_.end())
+    throw InputError("internal: parameter '" + key + "' is not in the schema");
   return it->second;
 }
 
@@ -105,8 +112,12 @@ double Parameters::number(const std::string& key) const {
   if (auto* l = std::get_if<long>(&v)) return static_cast<double>(*l);
   throw InputError("internal: parameter '" + key + "' is not a number");
 }
-long Parameters::integer(const std::string& key) const { return std::get<long>(at(key)); }
-bool Parameters::boolean(const std::string& key) const { return std::get<bool>(at(key)); }
+long Parameters::integer(const std::string& key) const {
+  return std::get<long>(at(key));
+}
+bool Parameters::boolean(const std::string& key) const {
+  return std::get<bool>(at(key));
+}
 const std::string& Parameters::string(const std::string& key) const {
   return std::get<std::string>(at(key));
 }

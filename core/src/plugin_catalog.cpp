@@ -32,17 +32,24 @@ json value_to_json(const ParameterValue& v) {
 
 ParameterValue value_from_json(const json& v, ParameterType t) {
   switch (t) {
-    case ParameterType::number: return v.get<double>();
-    case ParameterType::integer: return v.get<long>();
-    case ParameterType::boolean: return v.get<bool>();
+    case ParameterType::number:
+      return v.get<double>();
+    case ParameterType::integer:
+      return v.get<long>();
+    case ParameterType::boolean:
+      return v.get<bool>();
     case ParameterType::string:
-    case ParameterType::choice: return v.get<std::string>();
-    case ParameterType::vector: return v.get<std::vector<double>>();
+    case ParameterType::choice:
+      return v.get<std::string>();
+    case ParameterType::vector:
+      return v.get<std::vector<double>>();
   }
   return 0.0;
 }
 
-json limit_to_json(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+json limit_to_json(double x) {
+  return std::isfinite(x) ? json(x) : json(nullptr);
+}
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
@@ -159,7 +166,8 @@ std::string PluginCatalog::unknown_message(const std::string& name, const std::s
     msg += "none (is the plugin path right? see `flumen plugins`)";
   } else {
     for (std::size_t k = 0; k < known.size(); ++k) msg += (k ? ", " : "") + known[k];
-    if (best_d <= std::max<std::size_t>(3, name.size() / 3)) msg += "; did you mean '" + best + "'?";
+    if (best_d <= std::max<std::size_t>(3, name.size() / 3))
+      msg += "; did you mean '" + best + "'?";
   }
   return msg;
 }
@@ -167,7 +175,8 @@ std::string PluginCatalog::unknown_message(const std::string& name, const std::s
 std::shared_ptr<LoadedLibrary> load_plugin_library(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec))
-    throw InputError(path + ": plugin library not found (named by its manifest; rebuild or reinstall it)");
+    throw InputError(path +
+                     ": plugin library not found (named by its manifest; rebuild or reinstall it)");
   auto lib = std::make_shared<boost::dll::shared_library>();
   try {
     lib->load(path, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
@@ -180,11 +189,13 @@ std::shared_ptr<LoadedLibrary> load_plugin_library(const std::string& path) {
     throw InputError(path + ": not a flumen plugin (no flumen_plugin_info/flumen_plugin_register)");
   const FlumenPluginInfo* info = lib->get<InfoFn>("flumen_plugin_info")();
   if (info->abi != FLUMEN_PLUGIN_ABI)
-    throw InputError(path + ": plugin ABI " + std::to_string(info->abi) + " does not match the core's ABI " +
-                     std::to_string(FLUMEN_PLUGIN_ABI) + "; rebuild the plugin against this flumen");
+    throw InputError(path + ": plugin ABI " + std::to_string(info->abi) +
+                     " does not match the core's ABI " + std::to_string(FLUMEN_PLUGIN_ABI) +
+                     "; rebuild the plugin against this flumen");
   if (std::strcmp(info->build_tag, FLUMEN_BUILD_TAG) != 0)
-    throw InputError(path + ": plugin build tag '" + info->build_tag + "' does not match the core's '" +
-                     FLUMEN_BUILD_TAG + "'; rebuild the plugin with the same compiler and flumen");
+    throw InputError(path + ": plugin build tag '" + info->build_tag +
+                     "' does not match the core's '" + FLUMEN_BUILD_TAG +
+                     "'; rebuild the plugin with the same compiler and flumen");
   auto loaded = std::make_shared<LoadedLibrary>();
   loaded->handle = lib;
   loaded->path = path;

@@ -15,8 +15,8 @@ namespace {
 using nlohmann::json;
 
 const std::vector<std::string> kTopLevelKeys = {
-    "name", "description", "dimension", "fluid", "discretisation", "domain", "geometry", "kernel",
-    "eos",  "integrator",  "components", "probes", "output", "run"};
+    "name",   "description", "dimension",  "fluid",      "discretisation", "domain", "geometry",
+    "kernel", "eos",         "integrator", "components", "probes",         "output", "run"};
 
 std::string join(const std::vector<std::string>& items, const std::string& sep) {
   std::string s;
@@ -71,7 +71,8 @@ json parse_override_value(const std::string& text) {
 void apply_override(json& root, const std::string& file, const std::string& item) {
   const auto eq = item.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError("--set '" + item + "': expected path=value, e.g. discretisation.spacing=0.002");
+    throw InputError("--set '" + item +
+                     "': expected path=value, e.g. discretisation.spacing=0.002");
   std::string path = item.substr(0, eq);
   if (path[0] != '/') {
     std::string p = "/";
@@ -111,7 +112,8 @@ Parameters validate_parameters(const Schema& schema, const json& block, const st
                                const std::vector<std::string>& ignored) {
   const std::string who = owner.empty() ? "" : " (" + owner + ")";
   if (!block.is_object())
-    throw InputError(scene_error(file, path, "expected an object, found " + type_name(block) + who));
+    throw InputError(
+        scene_error(file, path, "expected an object, found " + type_name(block) + who));
   std::vector<std::string> keys;
   for (const auto& s : schema) keys.push_back(s.key);
   for (auto it = block.begin(); it != block.end(); ++it) {
@@ -126,21 +128,22 @@ Parameters validate_parameters(const Schema& schema, const json& block, const st
     const std::string p = path + "/" + s.key;
     if (!block.contains(s.key)) {
       if (s.required)
-        throw InputError(scene_error(file, p, "missing required " + std::string(to_string(s.type)) +
-                                                  who + ": " + s.doc));
+        throw InputError(scene_error(
+            file, p, "missing required " + std::string(to_string(s.type)) + who + ": " + s.doc));
       values[s.key] = s.default_value;
       continue;
     }
     const json& v = block.at(s.key);
     auto wrong = [&](const std::string& expected) {
-      return InputError(scene_error(file, p, short_json(v) + " is " + type_name(v) + ", expected " +
-                                                 expected + who));
+      return InputError(scene_error(
+          file, p, short_json(v) + " is " + type_name(v) + ", expected " + expected + who));
     };
     auto check_range = [&](double x) {
       if (!std::isfinite(x) || x < s.min || x > s.max)
-        throw InputError(scene_error(file, p, short_json(v) + " is outside " + range_text(s) +
-                                                  (s.unit.empty() || s.unit == "-" ? "" : " " + s.unit) +
-                                                  who));
+        throw InputError(scene_error(file, p,
+                                     short_json(v) + " is outside " + range_text(s) +
+                                         (s.unit.empty() || s.unit == "-" ? "" : " " + s.unit) +
+                                         who));
     };
     switch (s.type) {
       case ParameterType::number:
@@ -165,7 +168,8 @@ Parameters validate_parameters(const Schema& schema, const json& block, const st
         if (!v.is_string()) throw wrong("one of " + join(s.choices, ", "));
         const auto c = v.get<std::string>();
         if (std::find(s.choices.begin(), s.choices.end(), c) == s.choices.end())
-          throw InputError(scene_error(file, p, "'" + c + "' is not one of: " + join(s.choices, ", ") + who));
+          throw InputError(
+              scene_error(file, p, "'" + c + "' is not one of: " + join(s.choices, ", ") + who));
         values[s.key] = c;
         break;
       }
@@ -175,8 +179,9 @@ Parameters validate_parameters(const Schema& schema, const json& block, const st
             n > 0 ? "an array of " + std::to_string(n) + " numbers" : "an array of numbers";
         if (!v.is_array()) throw wrong(expected);
         if (n > 0 && static_cast<int>(v.size()) != n)
-          throw InputError(scene_error(file, p, short_json(v) + " has " + std::to_string(v.size()) +
-                                                    " entries, expected " + std::to_string(n) + who));
+          throw InputError(scene_error(file, p,
+                                       short_json(v) + " has " + std::to_string(v.size()) +
+                                           " entries, expected " + std::to_string(n) + who));
         std::vector<double> x;
         for (const auto& e : v) {
           if (!e.is_number()) throw wrong(expected);
@@ -206,16 +211,19 @@ const Schema& discretisation_schema() {
   static const Schema s = {
       required(number("spacing", 0, "m", "initial particle spacing dp", 1e-9, 1e6)),
       number("smoothing_ratio", 1.3, "-", "h/dp, smoothing length over spacing", 0.5, 4.0),
-      number("neighbour_skin", 0.2, "-",
-             "Verlet skin of the neighbour list, in units of h; the list is rebuilt when a particle "
-             "has moved skin/2; 0: rebuild at every rate evaluation", 0, 2.0),
+      number(
+          "neighbour_skin", 0.2, "-",
+          "Verlet skin of the neighbour list, in units of h; the list is rebuilt when a particle "
+          "has moved skin/2; 0: rebuild at every rate evaluation",
+          0, 2.0),
   };
   return s;
 }
 
 const Schema& domain_schema() {
   static const Schema s = {
-      required(vector("min", {}, "m", "lower corner of the domain; particles leaving it stop the run")),
+      required(
+          vector("min", {}, "m", "lower corner of the domain; particles leaving it stop the run")),
       required(vector("max", {}, "m", "upper corner of the domain")),
   };
   return s;
@@ -243,7 +251,8 @@ const Schema& wall_box_schema() {
 
 const Schema& output_schema() {
   static const Schema s = {
-      number("frame_interval", 0.02, "s", "simulated time between VTK frames; 0: no frames", 0, 1e9),
+      number("frame_interval", 0.02, "s", "simulated time between VTK frames; 0: no frames", 0,
+             1e9),
       boolean("probes", true, "write probe CSV files"),
   };
   return s;
@@ -253,7 +262,10 @@ const Schema& run_schema() {
   static const Schema s = {
       required(number("end_time", 0, "s", "simulated time to reach", 0, 1e9)),
       integer("max_steps", 0, "stop after this many steps; 0: no limit", 0, 1000000000L),
-      integer("reorder_interval", 1, "reorder particles by cell at most every this many steps (and only when the neighbour list is rebuilt)", 1, 1000000),
+      integer("reorder_interval", 1,
+              "reorder particles by cell at most every this many steps (and only when the "
+              "neighbour list is rebuilt)",
+              1, 1000000),
       number("progress_interval", 2, "s", "wall-clock seconds between progress lines", 0, 1e6),
   };
   return s;
@@ -284,19 +296,22 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   const json& r = scene.root;
   for (auto it = r.begin(); it != r.end(); ++it)
     if (std::find(kTopLevelKeys.begin(), kTopLevelKeys.end(), it.key()) == kTopLevelKeys.end())
-      throw InputError(scene_error(path, "/" + it.key(),
-                                   "unknown key; allowed top-level keys: " + join(kTopLevelKeys, ", ")));
-  for (const char* key : {"dimension", "discretisation", "domain", "geometry", "kernel", "eos",
-                          "integrator", "run"})
-    if (!r.contains(key)) throw InputError(scene_error(path, std::string("/") + key, "missing required key"));
+      throw InputError(
+          scene_error(path, "/" + it.key(),
+                      "unknown key; allowed top-level keys: " + join(kTopLevelKeys, ", ")));
+  for (const char* key :
+       {"dimension", "discretisation", "domain", "geometry", "kernel", "eos", "integrator", "run"})
+    if (!r.contains(key))
+      throw InputError(scene_error(path, std::string("/") + key, "missing required key"));
   const json& d = r.at("dimension");
   if (!d.is_number_integer() || (d.get<int>() != 2 && d.get<int>() != 3))
     throw InputError(scene_error(path, "/dimension", short_json(d) + " is not 2 or 3"));
   scene.dimension = d.get<int>();
   if (r.contains("name")) {
     if (!r.at("name").is_string())
-      throw InputError(scene_error(path, "/name", short_json(r.at("name")) + " is " +
-                                                    type_name(r.at("name")) + ", expected a string"));
+      throw InputError(scene_error(
+          path, "/name",
+          short_json(r.at("name")) + " is " + type_name(r.at("name")) + ", expected a string"));
     scene.name = r.at("name").get<std::string>();
   } else {
     auto slash = path.find_last_of('/');

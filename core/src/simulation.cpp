@@ -22,12 +22,18 @@ namespace flumen {
 
 const char* to_string(Phase phase) {
   switch (phase) {
-    case Phase::boundary_motion: return "boundary_motion";
-    case Phase::state: return "state";
-    case Phase::rates: return "rates";
-    case Phase::coupling: return "coupling";
-    case Phase::post_step: return "post_step";
-    case Phase::observe: return "observe";
+    case Phase::boundary_motion:
+      return "boundary_motion";
+    case Phase::state:
+      return "state";
+    case Phase::rates:
+      return "rates";
+    case Phase::coupling:
+      return "coupling";
+    case Phase::post_step:
+      return "post_step";
+    case Phase::observe:
+      return "observe";
   }
   return "?";
 }
@@ -172,8 +178,9 @@ class SimulationImpl<D>::Setup final : public SetupContext<D> {
   int add_probe_output(const std::string& probe, std::vector<std::string> columns) override {
     for (const auto& [n, c] : sim_.probe_outputs_)
       if (n == probe)
-        throw InputError(scene_error(sim_.scene_.file, "/probes",
-                                     "two probes are named '" + probe + "'; give each its own name"));
+        throw InputError(
+            scene_error(sim_.scene_.file, "/probes",
+                        "two probes are named '" + probe + "'; give each its own name"));
     sim_.probe_outputs_.emplace_back(probe, std::move(columns));
     return static_cast<int>(sim_.probe_outputs_.size()) - 1;
   }
@@ -188,15 +195,17 @@ ResolvedComponent SimulationImpl<D>::resolve(const json& block, const std::strin
                                              const std::string& kind,
                                              const PluginCatalog& catalog) const {
   if (!block.is_object() || !block.contains("type") || !block.at("type").is_string())
-    throw InputError(scene_error(scene_.file, path,
-                                 "expected an object with a \"type\" naming a " +
-                                     (kind.empty() ? std::string("component") : kind + " component")));
+    throw InputError(
+        scene_error(scene_.file, path,
+                    "expected an object with a \"type\" naming a " +
+                        (kind.empty() ? std::string("component") : kind + " component")));
   ResolvedComponent c;
   c.path = path;
   c.name = block.at("type").get<std::string>();
   c.entry = catalog.find(c.name);
   if (!c.entry)
-    throw InputError(scene_error(scene_.file, path + "/type", catalog.unknown_message(c.name, kind)));
+    throw InputError(
+        scene_error(scene_.file, path + "/type", catalog.unknown_message(c.name, kind)));
   const std::string& k = c.entry->info.kind;
   if (!kind.empty() && k != kind)
     throw InputError(scene_error(scene_.file, path + "/type",
@@ -205,14 +214,14 @@ ResolvedComponent SimulationImpl<D>::resolve(const json& block, const std::strin
     throw InputError(scene_error(scene_.file, path + "/type",
                                  "'" + c.name + "' is a " + k + " component: name it under /" +
                                      (k == "probe" ? std::string("probes") : k)));
-  c.params = validate_parameters(c.entry->info.schema, block, scene_.file, path, c.name,
-                                 scene_.dimension);
+  c.params =
+      validate_parameters(c.entry->info.schema, block, scene_.file, path, c.name, scene_.dimension);
   return c;
 }
 
 template <int D>
 const RegistryEntry& SimulationImpl<D>::load(const ResolvedComponent& c,
-                                              const PluginCatalog& catalog) {
+                                             const PluginCatalog& catalog) {
   std::shared_ptr<LoadedLibrary> lib;
   try {
     lib = catalog.load(*c.entry);
@@ -246,19 +255,23 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
   // library is loaded.
   const ResolvedComponent kernel_c = resolve(r.at("kernel"), "/kernel", "kernel", catalog);
   const ResolvedComponent eos_c = resolve(r.at("eos"), "/eos", "eos", catalog);
-  const ResolvedComponent integ_c = resolve(r.at("integrator"), "/integrator", "integrator", catalog);
+  const ResolvedComponent integ_c =
+      resolve(r.at("integrator"), "/integrator", "integrator", catalog);
   std::vector<ResolvedComponent> others;
   if (r.contains("components"))
     for (std::size_t k = 0; k < r.at("components").size(); ++k)
-      others.push_back(resolve(r.at("components")[k], "/components/" + std::to_string(k), "", catalog));
+      others.push_back(
+          resolve(r.at("components")[k], "/components/" + std::to_string(k), "", catalog));
   if (r.contains("probes"))
     for (std::size_t k = 0; k < r.at("probes").size(); ++k)
-      others.push_back(resolve(r.at("probes")[k], "/probes/" + std::to_string(k), "probe", catalog));
+      others.push_back(
+          resolve(r.at("probes")[k], "/probes/" + std::to_string(k), "probe", catalog));
   for (std::size_t a = 0; a < others.size(); ++a)
     for (std::size_t b = 0; b < a; ++b)
       if (others[a].name == others[b].name && others[a].entry->info.kind != "probe")
-        throw InputError(scene_error(file, others[a].path + "/type",
-                                     "'" + others[a].name + "' is already named at " + others[b].path));
+        throw InputError(
+            scene_error(file, others[a].path + "/type",
+                        "'" + others[a].name + "' is already named at " + others[b].path));
 
   constants_.dimension = D;
   constants_.spacing = disc.number("spacing");
@@ -270,7 +283,8 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
     constants_.gravity[D - 1] = -9.81;
   } else {
     if (static_cast<int>(g.size()) != D)
-      throw InputError(scene_error(file, "/fluid/gravity", "expected " + std::to_string(D) + " numbers"));
+      throw InputError(
+          scene_error(file, "/fluid/gravity", "expected " + std::to_string(D) + " numbers"));
     for (int k = 0; k < D; ++k) constants_.gravity[k] = g[k];
   }
   constants_.fluid_height = fluid_height(geometry, D);
@@ -297,11 +311,13 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
   constants_.support_radius = kernel_->support_factor() * constants_.smoothing_length;
   eos_ = load(eos_c, catalog).make_eos(eos_c.params, constants_);
 
-  const int layers = static_cast<int>(std::ceil(constants_.support_radius / constants_.spacing - 1e-9));
+  const int layers =
+      static_cast<int>(std::ceil(constants_.support_radius / constants_.spacing - 1e-9));
   build_particles<D>(geometry, constants_, *eos_, layers, particles_);
   for (std::size_t i = 0; i < particles_.size(); ++i)
     for (int k = 0; k < D; ++k)
-      if (particles_.position()[i][k] < domain_lo_[k] || particles_.position()[i][k] > domain_hi_[k])
+      if (particles_.position()[i][k] < domain_lo_[k] ||
+          particles_.position()[i][k] > domain_hi_[k])
         throw InputError(scene_error(file, "/domain",
                                      "particle at " + format_vec<D>(particles_.position()[i]) +
                                          " lies outside the domain; enlarge it"));
@@ -310,7 +326,11 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
 
   // Core stages: the equation of state (state phase) and the reset of the rates to
   // gravity (rates phase), then what the components contribute.
-  stages_.push_back({Stage<D>{"equation_of_state", Phase::state, {"density"}, {"pressure"}, {},
+  stages_.push_back({Stage<D>{"equation_of_state",
+                              Phase::state,
+                              {"density"},
+                              {"pressure"},
+                              {},
                               [this](StepContext<D>& c) {
                                 auto rho = c.particles.density();
                                 auto p = c.particles.pressure();
@@ -319,7 +339,11 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
                                 });
                               }},
                      eos_c.name, 0.0});
-  stages_.push_back({Stage<D>{"reset_rates", Phase::rates, {"kind"}, {"acceleration", "density_rate"}, {},
+  stages_.push_back({Stage<D>{"reset_rates",
+                              Phase::rates,
+                              {"kind"},
+                              {"acceleration", "density_rate"},
+                              {},
                               [this](StepContext<D>& c) {
                                 auto a = c.particles.acceleration();
                                 auto d = c.particles.density_rate();
@@ -335,8 +359,10 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
   auto make = [&](const ResolvedComponent& c) {
     const RegistryEntry& e = load(c, catalog);
     std::unique_ptr<Component<D>> comp;
-    if constexpr (D == 2) comp = e.make_2d(c.params);
-    else comp = e.make_3d(c.params);
+    if constexpr (D == 2)
+      comp = e.make_2d(c.params);
+    else
+      comp = e.make_3d(c.params);
     Setup setup(*this, c.name);
     try {
       comp->setup(setup);
@@ -347,7 +373,8 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
   };
   make(integ_c);
   if (!integrator_)
-    throw InputError(scene_error(file, "/integrator", integ_c.name + " did not provide an integrator"));
+    throw InputError(
+        scene_error(file, "/integrator", integ_c.name + " did not provide an integrator"));
   for (const auto& c : others) make(c);
   order_stages();
 }
@@ -360,8 +387,9 @@ void SimulationImpl<D>::order_stages() {
     for (const auto& f : s.stage.reads)
       if (!particles_.has_field(f))
         throw InputError(scene_error(scene_.file, "/components",
-                                     "stage '" + s.stage.name + "' of " + s.component + " reads field '" +
-                                         f + "' that no named component provides"));
+                                     "stage '" + s.stage.name + "' of " + s.component +
+                                         " reads field '" + f +
+                                         "' that no named component provides"));
   std::vector<StageEntry> ordered;
   for (int ph = 0; ph < kPhaseCount; ++ph) {
     std::vector<std::size_t> in;
@@ -393,12 +421,14 @@ void SimulationImpl<D>::order_stages() {
         if (done[a]) continue;
         bool ready = true;
         for (std::size_t b = 0; b < in.size() && ready; ++b)
-          if (!done[b] && b != a && before(stages_[in[b]].stage, stages_[in[a]].stage)) ready = false;
+          if (!done[b] && b != a && before(stages_[in[b]].stage, stages_[in[a]].stage))
+            ready = false;
         if (ready) pick = a;
       }
       if (pick == in.size())
         throw InputError(scene_error(scene_.file, "/components",
-                                     std::string("stages of phase ") + to_string(static_cast<Phase>(ph)) +
+                                     std::string("stages of phase ") +
+                                         to_string(static_cast<Phase>(ph)) +
                                          " depend on each other in a cycle"));
       done[pick] = true;
       ordered.push_back(std::move(stages_[in[pick]]));
@@ -442,9 +472,8 @@ bool SimulationImpl<D>::list_outdated() const {
   // crossed into the support unseen (Verlet 1967).
   const auto x = particles_.position();
   const double limit = 0.25 * skin_ * skin_;
-  const double d2 = reduce_max(x.size(), 0.0, [&](std::size_t i) {
-    return (x[i] - reference_positions_[i]).squaredNorm();
-  });
+  const double d2 = reduce_max(
+      x.size(), 0.0, [&](std::size_t i) { return (x[i] - reference_positions_[i]).squaredNorm(); });
   return d2 > limit;
 }
 
@@ -455,8 +484,8 @@ void SimulationImpl<D>::evaluate_rates(double time) {
   const auto x = particles_.position();
   if (list_outdated()) {
     cells_.build(x);
-    cells_.find_neighbours(x, constants_.support_radius + skin_, *kernel_, constants_.smoothing_length,
-                           neighbours_);
+    cells_.find_neighbours(x, constants_.support_radius + skin_, *kernel_,
+                           constants_.smoothing_length, neighbours_);
     reference_positions_.assign(x.begin(), x.end());
     list_stale_ = false;
     ++list_builds_;
@@ -477,12 +506,10 @@ double SimulationImpl<D>::time_step_limit() {
   auto a = particles_.acceleration();
   auto u = particles_.velocity();
   auto kind = particles_.kind();
-  const double amax = reduce_max(a.size(), 0.0, [&](std::size_t i) {
-    return kind[i] == kFluid ? a[i].norm() : 0.0;
-  });
-  const double vmax = reduce_max(u.size(), 0.0, [&](std::size_t i) {
-    return kind[i] == kFluid ? u[i].norm() : 0.0;
-  });
+  const double amax = reduce_max(
+      a.size(), 0.0, [&](std::size_t i) { return kind[i] == kFluid ? a[i].norm() : 0.0; });
+  const double vmax = reduce_max(
+      u.size(), 0.0, [&](std::size_t i) { return kind[i] == kFluid ? u[i].norm() : 0.0; });
   double dt = h / std::max(eos_->reference_sound_speed(), 10 * vmax);
   if (amax > 0) dt = std::min(dt, std::sqrt(h / amax));
   for (const auto& [name, limit] : limits_) dt = std::min(dt, limit(particles_));
@@ -521,13 +548,17 @@ void SimulationImpl<D>::guard() const {
   os << "step " << step_ << " (t = " << time_ << " s): particle id " << particles_.id()[i] << " ("
      << (kind[i] == kFluid ? "fluid" : "wall") << ") ";
   auto finite = [](const Vec<D>& v) { return v.allFinite(); };
-  if (!std::isfinite(rho[i])) os << "has non-finite density = " << rho[i];
-  else if (!std::isfinite(p[i])) os << "has non-finite pressure = " << p[i];
-  else if (!finite(x[i])) os << "has non-finite position = " << format_vec<D>(x[i]);
-  else if (!finite(u[i])) os << "has non-finite velocity = " << format_vec<D>(u[i]);
+  if (!std::isfinite(rho[i]))
+    os << "has non-finite density = " << rho[i];
+  else if (!std::isfinite(p[i]))
+    os << "has non-finite pressure = " << p[i];
+  else if (!finite(x[i]))
+    os << "has non-finite position = " << format_vec<D>(x[i]);
+  else if (!finite(u[i]))
+    os << "has non-finite velocity = " << format_vec<D>(u[i]);
   else
-    os << "left the domain: position = " << format_vec<D>(x[i]) << ", domain = "
-       << format_vec<D>(domain_lo_) << " to " << format_vec<D>(domain_hi_);
+    os << "left the domain: position = " << format_vec<D>(x[i])
+       << ", domain = " << format_vec<D>(domain_lo_) << " to " << format_vec<D>(domain_hi_);
   os << "; the time step may be too large (dt = " << dt_ << " s) or the case unstable";
   throw SimulationError(os.str());
 }
@@ -571,7 +602,8 @@ ParticleSnapshot SimulationImpl<D>::snapshot() const {
     s.id.push_back(particles_.id()[i]);
     s.kind.push_back(particles_.kind()[i]);
     std::array<double, 3> x{0, 0, 0}, u{0, 0, 0};
-    for (int k = 0; k < D; ++k) x[k] = particles_.position()[i][k], u[k] = particles_.velocity()[i][k];
+    for (int k = 0; k < D; ++k)
+      x[k] = particles_.position()[i][k], u[k] = particles_.velocity()[i][k];
     s.position.push_back(x);
     s.velocity.push_back(u);
     s.density.push_back(particles_.density()[i]);
@@ -605,13 +637,23 @@ Plan SimulationImpl<D>::plan() const {
   };
   for (int ph = 0; ph < kPhaseCount; ++ph) {
     if (ph == static_cast<int>(Phase::state))
-      p.stages.push_back({"neighbours", "cell_linked_list", "core", {"position"}, {"neighbour_list"}, {}});
+      p.stages.push_back(
+          {"neighbours", "cell_linked_list", "core", {"position"}, {"neighbour_list"}, {}});
     if (ph == static_cast<int>(Phase::post_step))
-      p.stages.push_back({"integrate", "integrator", integrator_name_, {"acceleration", "density_rate"},
-                          {"position", "velocity", "density"}, {}});
+      p.stages.push_back({"integrate",
+                          "integrator",
+                          integrator_name_,
+                          {"acceleration", "density_rate"},
+                          {"position", "velocity", "density"},
+                          {}});
     for (std::size_t k : phase_stages_[ph]) add(stages_[k]);
   }
-  p.stages.push_back({"output", "frames_and_probes", "core", {"position", "velocity", "density", "pressure"}, {}, {}});
+  p.stages.push_back({"output",
+                      "frames_and_probes",
+                      "core",
+                      {"position", "velocity", "density", "pressure"},
+                      {},
+                      {}});
   for (const auto& f : particles_.fields()) p.fields.emplace_back(f.name, f.owner);
   for (std::size_t i = 0; i < particles_.size(); ++i)
     (particles_.kind()[i] == kFluid ? p.fluid_particles : p.wall_particles)++;
@@ -633,7 +675,8 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   if (options.write_output) {
     std::error_code ec;
     fs::create_directories(fs::path(out) / "frames", ec);
-    if (write_probes_ && !probe_outputs_.empty()) fs::create_directories(fs::path(out) / "probes", ec);
+    if (write_probes_ && !probe_outputs_.empty())
+      fs::create_directories(fs::path(out) / "probes", ec);
     if (ec) throw InputError(out + ": cannot create output directory: " + ec.message());
     if (write_probes_)
       for (const auto& [name, columns] : probe_outputs_) {
@@ -644,7 +687,8 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
         *f << '\n';
         probe_files_.push_back(std::move(f));
       }
-    if (frame_interval_ > 0) pvd = std::make_unique<PvdCollection>((fs::path(out) / "particles.pvd").string());
+    if (frame_interval_ > 0)
+      pvd = std::make_unique<PvdCollection>((fs::path(out) / "particles.pvd").string());
   }
   double output_seconds = 0;
   auto write_frame = [&]() {
@@ -721,9 +765,12 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   s.steps = step_;
   s.end_time = time_;
   s.particles = particles_.size();
-  for (std::size_t i = 0; i < particles_.size(); ++i) s.fluid_particles += particles_.kind()[i] == kFluid;
-  s.particle_steps_per_second = s.wall_seconds > 0 ? s.particles * double(s.steps) / s.wall_seconds : 0;
-  s.neighbours_per_particle = particles_.size() ? double(neighbours_.pair_count()) / particles_.size() : 0;
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    s.fluid_particles += particles_.kind()[i] == kFluid;
+  s.particle_steps_per_second =
+      s.wall_seconds > 0 ? s.particles * double(s.steps) / s.wall_seconds : 0;
+  s.neighbours_per_particle =
+      particles_.size() ? double(neighbours_.pair_count()) / particles_.size() : 0;
   s.mass_end = total_mass();
   s.energy_end = total_energy();
   s.state_hash = state_hash();
@@ -731,8 +778,8 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   s.stage_times.push_back({"neighbours (core)", neighbour_seconds_});
   double in_stages = neighbour_seconds_;
   for (const auto& st : stages_) {
-    s.stage_times.push_back({st.stage.name + " (" + st.component + ", " + to_string(st.stage.phase) + ")",
-                             st.seconds});
+    s.stage_times.push_back(
+        {st.stage.name + " (" + st.component + ", " + to_string(st.stage.phase) + ")", st.seconds});
     in_stages += st.seconds;
   }
   s.stage_times.push_back({"output (core)", output_seconds});
@@ -740,8 +787,8 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
                            std::max(0.0, s.wall_seconds - in_stages - output_seconds)});
   spdlog::info("stage times over {} steps:", s.steps);
   for (const auto& st : s.stage_times)
-    spdlog::info("  {:>9.3f} s  {:5.1f} %  {}", st.seconds, 100 * st.seconds / std::max(s.wall_seconds, 1e-12),
-                 st.name);
+    spdlog::info("  {:>9.3f} s  {:5.1f} %  {}", st.seconds,
+                 100 * st.seconds / std::max(s.wall_seconds, 1e-12), st.name);
 
   if (options.write_output) {
     json j;
@@ -750,10 +797,13 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
     j["status"] = s.status;
     j["dimension"] = D;
     j["components"] = json::array();
-    for (const auto& [name, lib] : component_libraries_) j["components"].push_back({{"name", name}, {"library", lib}});
+    for (const auto& [name, lib] : component_libraries_)
+      j["components"].push_back({{"name", name}, {"library", lib}});
     j["libraries"] = json::array();
     for (const auto& l : libraries_) j["libraries"].push_back(l->path);
-    j["particles"] = {{"total", s.particles}, {"fluid", s.fluid_particles}, {"wall", s.particles - s.fluid_particles}};
+    j["particles"] = {{"total", s.particles},
+                      {"fluid", s.fluid_particles},
+                      {"wall", s.particles - s.fluid_particles}};
     j["steps"] = s.steps;
     j["neighbour_list_builds"] = s.neighbour_list_builds;
     j["neighbours_per_particle"] = s.neighbours_per_particle;
@@ -767,9 +817,11 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
     std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(s.state_hash));
     j["state_hash"] = hash;
     j["peak_memory_mib"] = peak_memory_mib();
-    j["constants"] = {{"spacing", constants_.spacing}, {"smoothing_length", constants_.smoothing_length},
+    j["constants"] = {{"spacing", constants_.spacing},
+                      {"smoothing_length", constants_.smoothing_length},
                       {"support_radius", constants_.support_radius},
-                      {"sound_speed", eos_->reference_sound_speed()}, {"density", constants_.density}};
+                      {"sound_speed", eos_->reference_sound_speed()},
+                      {"density", constants_.density}};
     j["stage_times_s"] = json::object();
     for (const auto& st : s.stage_times) j["stage_times_s"][st.name] = st.seconds;
     std::ofstream f(fs::path(out) / "summary.json");

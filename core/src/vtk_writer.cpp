@@ -19,9 +19,9 @@ void data_array(std::ofstream& out, const char* type, const char* name, int comp
   std::vector<std::uint8_t> buf(sizeof(bytes) + bytes);
   std::memcpy(buf.data(), &bytes, sizeof(bytes));
   if (bytes) std::memcpy(buf.data() + sizeof(bytes), values.data(), bytes);
-  out << "        <DataArray type=\"" << type << "\" Name=\"" << name
-      << "\" NumberOfComponents=\"" << components << "\" format=\"binary\">\n          "
-      << base64_encode(buf.data(), buf.size()) << "\n        </DataArray>\n";
+  out << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\""
+      << components << "\" format=\"binary\">\n          " << base64_encode(buf.data(), buf.size())
+      << "\n        </DataArray>\n";
 }
 
 template <int D>
@@ -75,11 +75,13 @@ void write_vtp_frame(const std::string& path, const ParticleStore<D>& p, double 
                std::vector<double>(p.density().begin(), p.density().end()));
     data_array(out, "Float64", "pressure", 1,
                std::vector<double>(p.pressure().begin(), p.pressure().end()));
-    data_array(out, "UInt8", "kind", 1, std::vector<std::uint8_t>(p.kind().begin(), p.kind().end()));
+    data_array(out, "UInt8", "kind", 1,
+               std::vector<std::uint8_t>(p.kind().begin(), p.kind().end()));
     data_array(out, "UInt64", "id", 1, std::vector<std::uint64_t>(p.id().begin(), p.id().end()));
     out << "      </PointData>\n      <Verts>\n";
     std::vector<std::int64_t> conn(n), offs(n);
-    for (std::size_t i = 0; i < n; ++i) conn[i] = static_cast<std::int64_t>(i), offs[i] = static_cast<std::int64_t>(i + 1);
+    for (std::size_t i = 0; i < n; ++i)
+      conn[i] = static_cast<std::int64_t>(i), offs[i] = static_cast<std::int64_t>(i + 1);
     data_array(out, "Int64", "connectivity", 1, conn);
     data_array(out, "Int64", "offsets", 1, offs);
     out << "      </Verts>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";

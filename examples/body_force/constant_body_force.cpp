@@ -15,7 +15,11 @@ class ConstantBodyForce final : public Component<D> {
     for (int k = 0; k < D; ++k) a_[k] = p.vector("acceleration")[k];
   }
   void setup(SetupContext<D>& s) override {
-    s.add_stage({"constant_body_force", Phase::rates, {"kind"}, {}, {"acceleration"},
+    s.add_stage({"constant_body_force",
+                 Phase::rates,
+                 {"kind"},
+                 {},
+                 {"acceleration"},
                  [this](StepContext<D>& c) {
                    auto a = c.particles.acceleration();
                    const auto kind = c.particles.kind();
@@ -34,7 +38,9 @@ class ConstantBodyForce final : public Component<D> {
 FLUMEN_PLUGIN(flumen_example_body_force, registry) {
   using namespace flumen;
   registry.add_component<example::ConstantBodyForce>(
-      {"body_force.constant", "body_force", "constant acceleration added to every fluid particle",
+      {"body_force.constant",
+       "body_force",
+       "constant acceleration added to every fluid particle",
        "Newton's second law per unit mass",
        {required(vector("acceleration", {}, "m/s^2", "the acceleration vector"))}});
 }

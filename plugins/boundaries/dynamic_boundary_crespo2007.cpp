@@ -17,16 +17,20 @@ class DynamicBoundaryCrespo2007 final : public Component<D> {
   explicit DynamicBoundaryCrespo2007(const Parameters&) {}
   void setup(SetupContext<D>& s) override {
     rho0_ = s.constants().density;
-    s.add_stage({"wall_density_clamp", Phase::state, {"kind"}, {"density"}, {},
-                 [this](StepContext<D>& c) {
-                   auto rho = c.particles.density();
-                   const auto kind = c.particles.kind();
-                   for_each_particle(rho.size(), [&](std::size_t i) {
-                     if (kind[i] == kWall) rho[i] = std::max(rho[i], rho0_);
-                   });
-                 }});
-    s.add_stage({"wall_continuity", Phase::rates, {"position", "velocity", "mass", "kind"}, {},
-                 {"density_rate"}, [](StepContext<D>& c) {
+    s.add_stage(
+        {"wall_density_clamp", Phase::state, {"kind"}, {"density"}, {}, [this](StepContext<D>& c) {
+           auto rho = c.particles.density();
+           const auto kind = c.particles.kind();
+           for_each_particle(rho.size(), [&](std::size_t i) {
+             if (kind[i] == kWall) rho[i] = std::max(rho[i], rho0_);
+           });
+         }});
+    s.add_stage({"wall_continuity",
+                 Phase::rates,
+                 {"position", "velocity", "mass", "kind"},
+                 {},
+                 {"density_rate"},
+                 [](StepContext<D>& c) {
                    auto& P = c.particles;
                    const auto x = P.position();
                    const auto u = P.velocity();
@@ -57,7 +61,8 @@ class DynamicBoundaryCrespo2007 final : public Component<D> {
 FLUMEN_PLUGIN(flumen_boundaries, registry) {
   using namespace flumen;
   registry.add_component<DynamicBoundaryCrespo2007>(
-      {"boundary.dynamic", "boundary",
+      {"boundary.dynamic",
+       "boundary",
        "dynamic boundary particles: walls evolve density by continuity and the EOS",
        "Crespo, Gomez-Gesteira & Dalrymple (2007) CMC 5(3):173; PHYSICS.md 5c",
        {}});

@@ -17,10 +17,12 @@ class TaitEquationOfState final : public EquationOfState {
     const double g = std::sqrt(c.gravity[0] * c.gravity[0] + c.gravity[1] * c.gravity[1] +
                                c.gravity[2] * c.gravity[2]);
     const double needed = 10 * std::max(c.expected_speed, std::sqrt(g * c.fluid_height));
-    c0_ = p.number("sound_speed") > 0 ? p.number("sound_speed") : p.number("mach_factor") / 10 * needed;
+    c0_ = p.number("sound_speed") > 0 ? p.number("sound_speed")
+                                      : p.number("mach_factor") / 10 * needed;
     if (!(c0_ > 0))
-      throw InputError("/sound_speed: cannot choose c0 automatically (no gravity, depth or expected "
-                       "speed); set sound_speed");
+      throw InputError(
+          "/sound_speed: cannot choose c0 automatically (no gravity, depth or expected "
+          "speed); set sound_speed");
     if (c0_ < needed * (1 - 1e-9))
       log_warning("eos.tait: sound speed c0 = " + std::to_string(c0_) +
                   " m/s is below 10 max(u_max, sqrt(g H)) = " + std::to_string(needed) +
@@ -28,9 +30,12 @@ class TaitEquationOfState final : public EquationOfState {
     b_ = c0_ * c0_ * rho0_ / gamma_;
   }
   void pressure(std::span<const double> rho, std::span<double> p) const override {
-    for (std::size_t i = 0; i < rho.size(); ++i) p[i] = b_ * (std::pow(rho[i] / rho0_, gamma_) - 1) + pb_;
+    for (std::size_t i = 0; i < rho.size(); ++i)
+      p[i] = b_ * (std::pow(rho[i] / rho0_, gamma_) - 1) + pb_;
   }
-  double pressure_of(double rho) const override { return b_ * (std::pow(rho / rho0_, gamma_) - 1) + pb_; }
+  double pressure_of(double rho) const override {
+    return b_ * (std::pow(rho / rho0_, gamma_) - 1) + pb_;
+  }
   // Inverse: rho = rho0 [(p - p_b)/B + 1]^(1/gamma).
   double density_of(double p) const override {
     return rho0_ * std::pow(std::max((p - pb_) / b_ + 1, 0.0), 1 / gamma_);
@@ -57,10 +62,14 @@ class TaitEquationOfState final : public EquationOfState {
 FLUMEN_PLUGIN(flumen_eos, registry) {
   using namespace flumen;
   registry.add_equation_of_state(
-      {"eos.tait", "eos", "Tait/Cole equation of state, B = c0^2 rho0 / gamma",
+      {"eos.tait",
+       "eos",
+       "Tait/Cole equation of state, B = c0^2 rho0 / gamma",
        "seed eqs. (34)-(35); Monaghan (1994) J. Comput. Phys. 110:399; Batchelor (1967)",
-       {number("sound_speed", 0, "m/s", "reference sound speed c0; 0: 10 max(u_max, sqrt(g H)) x mach_factor/10", 0, 1e5),
-        number("mach_factor", 10, "-", "c0 / max(u_max, sqrt(g H)) when sound_speed is 0 (10 gives Ma = 0.1)", 1, 100),
+       {number("sound_speed", 0, "m/s",
+               "reference sound speed c0; 0: 10 max(u_max, sqrt(g H)) x mach_factor/10", 0, 1e5),
+        number("mach_factor", 10, "-",
+               "c0 / max(u_max, sqrt(g H)) when sound_speed is 0 (10 gives Ma = 0.1)", 1, 100),
         number("gamma", 7, "-", "polytropic exponent", 1, 10),
         number("background_pressure", 0, "Pa", "constant p_b added to the pressure", 0, 1e9)}},
       [](const Parameters& p, const SceneConstants& c) {

@@ -1,6 +1,6 @@
 // Continuity equation for fluid particles (seed eq. 31).
-#include "flumen/parallel.hpp"
 #include "fluid_components.hpp"
+#include "flumen/parallel.hpp"
 
 namespace flumen::fluid {
 namespace {
@@ -12,10 +12,15 @@ namespace {
 template <int D>
 class ContinuityEquation final : public Component<D> {
  public:
-  explicit ContinuityEquation(const Parameters& p) : density_ratio_(p.string("form") == "dualsphysics") {}
+  explicit ContinuityEquation(const Parameters& p)
+      : density_ratio_(p.string("form") == "dualsphysics") {}
   void setup(SetupContext<D>& s) override {
-    s.add_stage({"continuity", Phase::rates, {"position", "velocity", "mass", "density", "kind"}, {},
-                 {"density_rate"}, [this](StepContext<D>& c) { run(c); }});
+    s.add_stage({"continuity",
+                 Phase::rates,
+                 {"position", "velocity", "mass", "density", "kind"},
+                 {},
+                 {"density_rate"},
+                 [this](StepContext<D>& c) { run(c); }});
   }
 
  private:
@@ -46,7 +51,9 @@ class ContinuityEquation final : public Component<D> {
 
 void register_continuity(Registry& registry) {
   registry.add_component<ContinuityEquation>(
-      {"fluid.continuity", "fluid", "density rate of fluid particles from the velocity divergence",
+      {"fluid.continuity",
+       "fluid",
+       "density rate of fluid particles from the velocity divergence",
        "seed eq. (31); Monaghan (1992); DualSPHysics form: Crespo et al. (2015) CPC 187:204",
        {choice("form", "seed", {"seed", "dualsphysics"},
                "seed: sum m_j u_ij.gradW; dualsphysics: sum m_j (rho_i/rho_j) u_ij.gradW")}});

@@ -1,6 +1,6 @@
 // Pressure term of the momentum equation for fluid particles (seed eq. 32).
-#include "flumen/parallel.hpp"
 #include "fluid_components.hpp"
+#include "flumen/parallel.hpp"
 
 namespace flumen::fluid {
 namespace {
@@ -14,8 +14,12 @@ class MomentumEquation final : public Component<D> {
  public:
   explicit MomentumEquation(const Parameters& p) : symmetric_(p.string("form") == "symmetric") {}
   void setup(SetupContext<D>& s) override {
-    s.add_stage({"pressure_gradient", Phase::rates, {"position", "pressure", "density", "mass", "kind"}, {},
-                 {"acceleration"}, [this](StepContext<D>& c) { run(c); }});
+    s.add_stage({"pressure_gradient",
+                 Phase::rates,
+                 {"position", "pressure", "density", "mass", "kind"},
+                 {},
+                 {"acceleration"},
+                 [this](StepContext<D>& c) { run(c); }});
   }
 
  private:
@@ -34,8 +38,8 @@ class MomentumEquation final : public Component<D> {
       const double pi_term = p[i] / (rho[i] * rho[i]);
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
         const std::uint32_t j = nl.j[k];
-        const double bracket = symmetric_ ? (p[i] + p[j]) / (rho[i] * rho[j])
-                                          : pi_term + p[j] / (rho[j] * rho[j]);
+        const double bracket =
+            symmetric_ ? (p[i] + p[j]) / (rho[i] * rho[j]) : pi_term + p[j] / (rho[j] * rho[j]);
         sum += (m[j] * bracket * nl.f[k]) * (x[i] - x[j]);
       }
       a[i] -= sum;
@@ -48,7 +52,9 @@ class MomentumEquation final : public Component<D> {
 
 void register_momentum(Registry& registry) {
   registry.add_component<MomentumEquation>(
-      {"fluid.momentum", "fluid", "pressure-gradient acceleration of fluid particles",
+      {"fluid.momentum",
+       "fluid",
+       "pressure-gradient acceleration of fluid particles",
        "seed eq. (32) (erratum: the bracket is a scalar); Monaghan (1992)",
        {choice("form", "seed", {"seed", "symmetric"},
                "seed: p_i/rho_i^2 + p_j/rho_j^2; symmetric: (p_i + p_j)/(rho_i rho_j)")}});

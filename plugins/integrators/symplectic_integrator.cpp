@@ -72,9 +72,11 @@ class SymplecticIntegrator final : public Component<D> {
 FLUMEN_PLUGIN(flumen_integrators, registry) {
   using namespace flumen;
   registry.add_component<SymplecticIntegrator>(
-      {"integrator.symplectic", "integrator",
+      {"integrator.symplectic",
+       "integrator",
        "symplectic position-Verlet, two rate evaluations per step, second order",
        "Leimkuhler et al. (1996); DualSPHysics Symplectic (Crespo et al. 2015); PHYSICS.md 3.1",
        {number("cfl", 0.2, "-", "Courant number applied to the time-step limits", 0.01, 1.0),
-        number("fixed_time_step", 0, "s", "use this dt instead of the variable one (0: variable)", 0, 10)}});
+        number("fixed_time_step", 0, "s", "use this dt instead of the variable one (0: variable)",
+               0, 10)}});
 }

@@ -36,13 +36,14 @@ struct CubicSplineKernel {
 }  // namespace
 
 void register_cubic_spline(Registry& registry) {
-  registry.add_kernel({"kernel.cubic_spline", "kernel",
+  registry.add_kernel({"kernel.cubic_spline",
+                       "kernel",
                        "cubic B-spline, support 2h; use h = 1.2-1.5 dp (pairing beyond)",
                        "seed eq. (10); Monaghan (1992) Annu. Rev. Astron. Astrophys. 30:543",
                        {}},
                       [](const Parameters&, const SceneConstants& c) {
-                        return std::make_unique<RadialKernel<CubicSplineKernel>>(CubicSplineKernel{},
-                                                                                 c.dimension);
+                        return std::make_unique<RadialKernel<CubicSplineKernel>>(
+                            CubicSplineKernel{}, c.dimension);
                       });
 }
 

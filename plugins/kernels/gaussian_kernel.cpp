@@ -17,11 +17,13 @@ struct GaussianKernel {
   double sigma(int d) const {
     const double pi = std::numbers::pi, e9 = std::exp(-9.0);
     if (!continuous) {
-      const double mass = d == 1 ? std::erf(3.0) : d == 2 ? 1 - e9 : std::erf(3.0) - 6 / std::sqrt(pi) * e9;
+      const double mass = d == 1   ? std::erf(3.0)
+                          : d == 2 ? 1 - e9
+                                   : std::erf(3.0) - 6 / std::sqrt(pi) * e9;
       return std::pow(pi, -0.5 * d) / mass;
     }
     // Integral of (exp(-q^2) - e^-9) over the ball q < 3, times the untruncated constant.
-    const double mass = d == 1 ? std::erf(3.0) - 6 * e9 / std::sqrt(pi)
+    const double mass = d == 1   ? std::erf(3.0) - 6 * e9 / std::sqrt(pi)
                         : d == 2 ? 1 - e9 - 9 * e9
                                  : std::erf(3.0) - 6 / std::sqrt(pi) * e9 - 36 / std::sqrt(pi) * e9;
     return std::pow(pi, -0.5 * d) / mass;
@@ -37,7 +39,9 @@ struct GaussianKernel {
 
 void register_gaussian(Registry& registry) {
   registry.add_kernel(
-      {"kernel.gaussian", "kernel", "Gaussian truncated at 3h and renormalised in 1D/2D/3D",
+      {"kernel.gaussian",
+       "kernel",
+       "Gaussian truncated at 3h and renormalised in 1D/2D/3D",
        "seed eq. (9) with the n-D constant pi^(-d/2) (PHYSICS.md 1.2)",
        {choice("variant", "renormalised", {"renormalised", "continuous"},
                "renormalised: sigma/I_d with a jump at 3h; continuous: exp(-q^2) - exp(-9)")}},

@@ -13,7 +13,9 @@ struct WendlandC2Kernel {
   static constexpr double kSupport = 2.0;
   bool one_d = false;
   double sigma(int d) const {
-    return d == 1 ? 5.0 / 8.0 : d == 2 ? 7.0 / (4.0 * std::numbers::pi) : 21.0 / (16.0 * std::numbers::pi);
+    return d == 1   ? 5.0 / 8.0
+           : d == 2 ? 7.0 / (4.0 * std::numbers::pi)
+                    : 21.0 / (16.0 * std::numbers::pi);
   }
   double w(double q) const {
     if (q >= 2) return 0;
@@ -30,15 +32,17 @@ struct WendlandC2Kernel {
 }  // namespace
 
 void register_wendland_c2(Registry& registry) {
-  registry.add_kernel({"kernel.wendland_c2", "kernel",
-                       "Wendland C2, support 2h; no pairing instability; use h = 1.3-2.0 dp",
-                       "Wendland (1995) Adv. Comput. Math. 4:389; Dehnen & Aly (2012) MNRAS 425:1068",
-                       {}},
-                      [](const Parameters&, const SceneConstants& c) {
-                        WendlandC2Kernel k;
-                        k.one_d = c.dimension == 1;
-                        return std::make_unique<RadialKernel<WendlandC2Kernel>>(k, c.dimension);
-                      });
+  registry.add_kernel(
+      {"kernel.wendland_c2",
+       "kernel",
+       "Wendland C2, support 2h; no pairing instability; use h = 1.3-2.0 dp",
+       "Wendland (1995) Adv. Comput. Math. 4:389; Dehnen & Aly (2012) MNRAS 425:1068",
+       {}},
+      [](const Parameters&, const SceneConstants& c) {
+        WendlandC2Kernel k;
+        k.one_d = c.dimension == 1;
+        return std::make_unique<RadialKernel<WendlandC2Kernel>>(k, c.dimension);
+      });
 }
 
 }  // namespace flumen::kernels

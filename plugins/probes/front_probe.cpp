@@ -15,26 +15,29 @@ template <int D>
 class FrontProbe final : public Component<D> {
  public:
   explicit FrontProbe(const Parameters& p)
-      : name_(p.string("name")), interval_(p.number("interval")), origin_(p.number("origin")),
+      : name_(p.string("name")),
+        interval_(p.number("interval")),
+        origin_(p.number("origin")),
         axis_(static_cast<int>(p.integer("axis"))) {}
   void setup(SetupContext<D>& s) override {
-    if (axis_ >= D) throw InputError("/axis: " + std::to_string(axis_) + " is not an axis of a " +
-                                     std::to_string(D) + "D scene");
+    if (axis_ >= D)
+      throw InputError("/axis: " + std::to_string(axis_) + " is not an axis of a " +
+                       std::to_string(D) + "D scene");
     half_dp_ = 0.5 * s.constants().spacing;
     probe_ = s.add_probe_output(name_, {"x_front"});
-    s.add_stage({"front:" + name_, Phase::observe, {"position", "kind"}, {}, {},
-                 [this](StepContext<D>& c) {
-                   if (c.time < next_ * (1 - 1e-9)) return;
-                   next_ += interval_;
-                   while (next_ <= c.time) next_ += interval_;
-                   const auto x = c.particles.position();
-                   const auto kind = c.particles.kind();
-                   const double front = reduce_max(x.size(), -INFINITY, [&](std::size_t i) {
-                     return kind[i] == kFluid ? x[i][axis_] : -INFINITY;
-                   });
-                   const double v = front - origin_ + half_dp_;
-                   c.write_probe(probe_, std::span<const double>(&v, 1));
-                 }});
+    s.add_stage(
+        {"front:" + name_, Phase::observe, {"position", "kind"}, {}, {}, [this](StepContext<D>& c) {
+           if (c.time < next_ * (1 - 1e-9)) return;
+           next_ += interval_;
+           while (next_ <= c.time) next_ += interval_;
+           const auto x = c.particles.position();
+           const auto kind = c.particles.kind();
+           const double front = reduce_max(x.size(), -INFINITY, [&](std::size_t i) {
+             return kind[i] == kFluid ? x[i][axis_] : -INFINITY;
+           });
+           const double v = front - origin_ + half_dp_;
+           c.write_probe(probe_, std::span<const double>(&v, 1));
+         }});
   }
 
  private:
@@ -51,10 +54,13 @@ class FrontProbe final : public Component<D> {
 FLUMEN_PLUGIN(flumen_probes, registry) {
   using namespace flumen;
   registry.add_component<FrontProbe>(
-      {"probe.front", "probe", "surge front: largest fluid coordinate along an axis, plus dp/2",
+      {"probe.front",
+       "probe",
+       "surge front: largest fluid coordinate along an axis, plus dp/2",
        "Koshizuka & Oka (1996); Martin & Moyce (1952)",
        {text("name", "front", "probe name: writes probes/<name>.csv"),
         number("interval", 0.001, "s", "simulated time between samples", 0, 1e9),
-        number("origin", 0, "m", "coordinate the front is measured from (inner face of the back wall)"),
+        number("origin", 0, "m",
+               "coordinate the front is measured from (inner face of the back wall)"),
         integer("axis", 0, "axis along which the front advances (0 = x)", 0, 2)}});
 }

@@ -21,8 +21,12 @@ class ArtificialViscosityMonaghan1992 final : public Component<D> {
     h_ = s.constants().smoothing_length;
     c0_ = s.eos().reference_sound_speed();
     rate_ = s.particles().add_scalar("viscous_rate", s.component_name());
-    s.add_stage({"artificial_viscosity", Phase::rates, {"position", "velocity", "density", "mass", "kind"},
-                 {"viscous_rate"}, {"acceleration"}, [this](StepContext<D>& c) { run(c); }});
+    s.add_stage({"artificial_viscosity",
+                 Phase::rates,
+                 {"position", "velocity", "density", "mass", "kind"},
+                 {"viscous_rate"},
+                 {"acceleration"},
+                 [this](StepContext<D>& c) { run(c); }});
     s.add_time_step_limit("viscous-acoustic", [this](const ParticleStore<D>& P) {
       const auto r = P.scalar(rate_);
       const double mu = reduce_max(r.size(), 0.0, [&](std::size_t i) { return r[i]; });
@@ -72,8 +76,11 @@ class ArtificialViscosityMonaghan1992 final : public Component<D> {
 FLUMEN_PLUGIN(flumen_viscosity, registry) {
   using namespace flumen;
   registry.add_component<ArtificialViscosityMonaghan1992>(
-      {"viscosity.artificial", "viscosity", "Monaghan artificial viscosity (alpha, beta)",
+      {"viscosity.artificial",
+       "viscosity",
+       "Monaghan artificial viscosity (alpha, beta)",
        "seed eq. (33); Monaghan (1992) Annu. Rev. Astron. Astrophys. 30:543",
-       {number("alpha", 0.1, "-", "linear coefficient: 0.01 for waves, up to 0.1 for dam breaks", 0, 1),
+       {number("alpha", 0.1, "-", "linear coefficient: 0.01 for waves, up to 0.1 for dam breaks", 0,
+               1),
         number("beta", 0, "-", "quadratic coefficient (0 for free-surface water)", 0, 2)}});
 }

@@ -8,7 +8,8 @@
 namespace flumen {
 namespace {
 
-std::unique_ptr<EquationOfState> make_tait(double c0, const SceneConstants& c, std::shared_ptr<LoadedLibrary>& lib) {
+std::unique_ptr<EquationOfState> make_tait(double c0, const SceneConstants& c,
+                                           std::shared_ptr<LoadedLibrary>& lib) {
   static PluginCatalog catalog({FLUMEN_PLUGIN_BUILD_DIR});
   lib = catalog.load(*catalog.find("eos.tait"));
   const auto* e = lib->registry.find("eos.tait");

@@ -38,10 +38,12 @@ std::unique_ptr<Kernel> make(const KernelCase& k, int dimension) {
 // h/600, so that the kernels' breakpoints q = 1, 2, 3 are panel edges.
 template <class G>
 double radial_integral(G g, double h, double kappa) {
-  static const double xg[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
-                               0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
-  static const double wg[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
-                               0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+  static const double xg[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                               -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                               0.7966664774136267,  0.9602898564975363};
+  static const double wg[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                               0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                               0.2223810344533745, 0.1012285362903763};
   const int panels = 600 * static_cast<int>(std::lround(kappa));
   const double width = h / 600;
   double sum = 0;
@@ -52,8 +54,9 @@ double radial_integral(G g, double h, double kappa) {
   return sum;
 }
 
-double sphere_area(int d) { return d == 1 ? 2 : d == 2 ? 2 * std::numbers::pi : 4 * std::numbers::pi; }
-
+double sphere_area(int d) {
+  return d == 1 ? 2 : d == 2 ? 2 * std::numbers::pi : 4 * std::numbers::pi;
+}
 
 TEST(KernelHarness, EveryKernelIsNormalisedIn1D2D3D) {
   const auto kernels = all_kernels();
@@ -63,8 +66,8 @@ TEST(KernelHarness, EveryKernelIsNormalisedIn1D2D3D) {
       const auto W = make(k, d);
       const double h = 0.7;
       const double integral = radial_integral(
-          [&](double r) { return sphere_area(d) * std::pow(r, d - 1) * W->value(r, h); },
-          h, W->support_factor());
+          [&](double r) { return sphere_area(d) * std::pow(r, d - 1) * W->value(r, h); }, h,
+          W->support_factor());
       EXPECT_NEAR(integral, 1.0, 1e-6) << k.name << " in " << d << "D";
     }
 }
@@ -92,12 +95,15 @@ TEST(KernelHarness, GradientMatchesFiniteDifference) {
       const auto W = make(k, d);
       const double h = 1.0, R = W->support_factor() * h, step = 1e-6;
       double scale = 0;
-      for (int s = 1; s < 1000; ++s) scale = std::max(scale, std::abs(W->gradient_factor(R * s / 1000, h) * R * s / 1000));
+      for (int s = 1; s < 1000; ++s)
+        scale = std::max(scale, std::abs(W->gradient_factor(R * s / 1000, h) * R * s / 1000));
       for (int s = 1; s < 400; ++s) {
         const double r = R * s / 400.0 + 1e-4;
-        if (std::abs(r - std::round(r)) < 1e-4 || r + step >= R) continue;  // breakpoints and the edge
+        if (std::abs(r - std::round(r)) < 1e-4 || r + step >= R)
+          continue;  // breakpoints and the edge
         const double fd = (W->value(r + step, h) - W->value(r - step, h)) / (2 * step);
-        EXPECT_NEAR(W->gradient_factor(r, h) * r, fd, 1e-7 * scale) << k.name << " " << d << "D r = " << r;
+        EXPECT_NEAR(W->gradient_factor(r, h) * r, fd, 1e-7 * scale)
+            << k.name << " " << d << "D r = " << r;
       }
     }
 }
@@ -111,7 +117,8 @@ TEST(KernelHarness, BatchEqualsScalarAndGradientIsAntisymmetric) {
     W->evaluate(r, h, w, f);
     for (int s = 0; s < 200; ++s) {
       EXPECT_NEAR(w[s], W->value(r[s], h), 1e-14 * std::abs(W->value(0, h))) << k.name;
-      EXPECT_NEAR(f[s], W->gradient_factor(r[s], h), 1e-14 * std::abs(W->gradient_factor(0, h))) << k.name;
+      EXPECT_NEAR(f[s], W->gradient_factor(r[s], h), 1e-14 * std::abs(W->gradient_factor(0, h)))
+          << k.name;
       // grad_i W_ij = F x_ij and grad_j W_ji = F x_ji: exact negatives.
       const double xi[2] = {0.3, -0.1}, xj[2] = {0.3 + 0.6 * r[s], -0.1 + 0.8 * r[s]};
       for (int c = 0; c < 2; ++c) EXPECT_EQ(f[s] * (xi[c] - xj[c]), -(f[s] * (xj[c] - xi[c])));
@@ -134,8 +141,9 @@ TEST(KernelHarness, ParticleApproximationOfQuadraticOnLattice) {
     const auto W = make(k, 2);
     const int n = 40;
     const double dp = 1.0 / n, h = 1.3 * dp, R = W->support_factor() * h, V = dp * dp;
-    const double M2 = radial_integral([&](double r) { return 2 * std::numbers::pi * r * r * r * W->value(r, h); },
-                                      h, W->support_factor());
+    const double M2 =
+        radial_integral([&](double r) { return 2 * std::numbers::pi * r * r * r * W->value(r, h); },
+                        h, W->support_factor());
     double worst_f = 0, worst_g = 0;
     for (int a = 0; a < n; ++a)
       for (int b = 0; b < n; ++b) {
@@ -156,13 +164,16 @@ TEST(KernelHarness, ParticleApproximationOfQuadraticOnLattice) {
         const double f = 1 + 4 * xi * xi + 4 * yi * yi;
         const double gnorm = std::hypot(8 * xi, 8 * yi);
         const double ef = std::abs(fa - f), eg = std::hypot(gx - 8 * xi, gy - 8 * yi);
-        EXPECT_LE(ef, 4 * M2 + delta * (f + 4 * M2)) << k.name << " at (" << xi << ", " << yi << ")";
+        EXPECT_LE(ef, 4 * M2 + delta * (f + 4 * M2))
+            << k.name << " at (" << xi << ", " << yi << ")";
         EXPECT_LE(eg, delta * gnorm + 1e-9) << k.name << " at (" << xi << ", " << yi << ")";
         worst_f = std::max(worst_f, ef / (4 * M2 + delta * (f + 4 * M2)));
         worst_g = std::max(worst_g, eg / gnorm);
       }
-    std::printf("%-22s 4 M2 = %.3e; worst |<f>-f| / bound = %.3f; worst |<grad f> - grad f|/|grad f| = %.4f\n",
-                k.name.c_str(), 4 * M2, worst_f, worst_g);
+    std::printf(
+        "%-22s 4 M2 = %.3e; worst |<f>-f| / bound = %.3f; worst |<grad f> - grad f|/|grad f| = "
+        "%.4f\n",
+        k.name.c_str(), 4 * M2, worst_f, worst_g);
   }
 }
 

@@ -37,14 +37,16 @@ double interpolate(const std::vector<std::pair<double, double>>& v, double x) {
 TEST(DamBreak2D, SurgeFrontWithinTenPercentOfKoshizukaOka) {
   // Given the shipped scene at its CI resolution (dp = L/40),
   test::TempDir out;
-  const auto r = test::run_flumen("run " FLUMEN_SOURCE_DIR "/configs/dambreak2d.json --out " + out.path().string() +
-                                  " --set output.frame_interval=0 --log-level warn");
+  const auto r =
+      test::run_flumen("run " FLUMEN_SOURCE_DIR "/configs/dambreak2d.json --out " +
+                       out.path().string() + " --set output.frame_interval=0 --log-level warn");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // When the front x_f(t) is made nondimensional, Z = x_f/L, T = t sqrt(2 g / L),
   const double L = 0.146, g = 9.81;
   auto sim = read_csv(out.file("probes/front.csv"));
   for (auto& [t, x] : sim) t *= std::sqrt(2 * g / L), x /= L;
-  const auto exp = read_csv(FLUMEN_TEST_DATA_DIR "/dambreak2d_surge_front_koshizuka_oka1996_exp_pysph.csv");
+  const auto exp =
+      read_csv(FLUMEN_TEST_DATA_DIR "/dambreak2d_surge_front_koshizuka_oka1996_exp_pysph.csv");
   // Then the mean relative error against the experiment over 0.5 <= T <= 2.5 is at most 10 %.
   double sum = 0;
   int n = 0;

@@ -78,8 +78,12 @@ void check_against_brute_force(unsigned seed) {
   for (std::size_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], k);
 }
 
-TEST(CellLinkedList, MatchesBruteForce2D) { check_against_brute_force<2>(1); }
-TEST(CellLinkedList, MatchesBruteForce3D) { check_against_brute_force<3>(2); }
+TEST(CellLinkedList, MatchesBruteForce2D) {
+  check_against_brute_force<2>(1);
+}
+TEST(CellLinkedList, MatchesBruteForce3D) {
+  check_against_brute_force<3>(2);
+}
 
 TEST(CellLinkedList, ParticlesOutsideTheBoxAreBinnedAtTheEdge) {
   // Given a particle beyond the configured box, binning must not fail or lose it.

@@ -17,24 +17,26 @@ TEST(CliCommands, VersionAndPlugins) {
   EXPECT_NE(v.output.find("flumen 0."), std::string::npos) << v.output;
   const auto p = run_flumen("plugins");
   EXPECT_EQ(p.exit_code, 0);
-  for (const char* name : {"kernel.cubic_spline", "kernel.gaussian", "kernel.wendland_c2", "eos.tait",
-                           "fluid.continuity", "fluid.momentum", "viscosity.artificial", "boundary.dynamic",
-                           "integrator.symplectic", "probe.front"})
+  for (const char* name : {"kernel.cubic_spline", "kernel.gaussian", "kernel.wendland_c2",
+                           "eos.tait", "fluid.continuity", "fluid.momentum", "viscosity.artificial",
+                           "boundary.dynamic", "integrator.symplectic", "probe.front"})
     EXPECT_NE(p.output.find(name), std::string::npos) << name;
 }
 
 TEST(CliCommands, DescribePrintsTheParameterTable) {
   const auto r = run_flumen("describe viscosity.artificial");
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(alpha\s+number\s+-\s+0\.1\s+\[0, 1\])"))) << r.output;
+  EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(alpha\s+number\s+-\s+0\.1\s+\[0, 1\])")))
+      << r.output;
   EXPECT_EQ(run_flumen("describe viscosity.artifical").exit_code, 2);
 }
 
 TEST(CliCommands, PlanListsExactlyTheNamedComponentsInOrder) {
   const auto r = run_flumen("plan " + kScene);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* lib : {"libflumen_kernels.so", "libflumen_eos.so", "libflumen_fluid.so", "libflumen_viscosity.so",
-                          "libflumen_boundaries.so", "libflumen_integrators.so", "libflumen_probes.so"})
+  for (const char* lib :
+       {"libflumen_kernels.so", "libflumen_eos.so", "libflumen_fluid.so", "libflumen_viscosity.so",
+        "libflumen_boundaries.so", "libflumen_integrators.so", "libflumen_probes.so"})
     EXPECT_NE(r.output.find(lib), std::string::npos) << lib;
   // Stages appear in phase order: the clamp before the EOS, the reset before the sums.
   const std::string stages = r.output.substr(r.output.find("stages, in order"));
@@ -44,7 +46,8 @@ TEST(CliCommands, PlanListsExactlyTheNamedComponentsInOrder) {
   EXPECT_LT(pos("reset_rates"), pos(" continuity "));
   EXPECT_LT(pos("pressure_gradient"), pos("front:front"));
   // A scene without artificial viscosity loads no viscosity library and has no viscous_rate field.
-  const auto r2 = run_flumen("plan " + kScene + " --set 'components=[{\"type\":\"fluid.continuity\"},"
+  const auto r2 = run_flumen("plan " + kScene +
+                             " --set 'components=[{\"type\":\"fluid.continuity\"},"
                              "{\"type\":\"fluid.momentum\"},{\"type\":\"boundary.dynamic\"}]'");
   ASSERT_EQ(r2.exit_code, 0) << r2.output;
   EXPECT_EQ(r2.output.find("libflumen_viscosity.so"), std::string::npos);
@@ -64,8 +67,9 @@ TEST(CliCommands, RunWritesFramesCollectionProbesAndSummary) {
   EXPECT_NE(text.find("file=\"frames/frame_000001.vtp\""), std::string::npos);
   std::ifstream vtp(out.file("frames/frame_000001.vtp"));
   std::string frame((std::istreambuf_iterator<char>(vtp)), {});
-  for (const char* name : {"Name=\"position\"", "Name=\"velocity\"", "Name=\"density\"", "Name=\"pressure\"",
-                           "Name=\"kind\"", "Name=\"id\"", "format=\"binary\""})
+  for (const char* name :
+       {"Name=\"position\"", "Name=\"velocity\"", "Name=\"density\"", "Name=\"pressure\"",
+        "Name=\"kind\"", "Name=\"id\"", "format=\"binary\""})
     EXPECT_NE(frame.find(name), std::string::npos) << name;
   std::ifstream front(out.file("probes/front.csv"));
   std::string header;
@@ -79,7 +83,8 @@ TEST(CliCommands, RunWritesFramesCollectionProbesAndSummary) {
   EXPECT_EQ(s["state_hash"].get<std::string>().size(), 16u);
   // Mass of fluid particles is constant: they are neither created nor destroyed.
   EXPECT_EQ(s["mass"]["start"], s["mass"]["end"]);
-  for (const char* key : {"wall_time_s", "particle_steps_per_second", "energy", "libraries", "scene"})
+  for (const char* key :
+       {"wall_time_s", "particle_steps_per_second", "energy", "libraries", "scene"})
     EXPECT_TRUE(s.contains(key)) << key;
 }
 
@@ -88,7 +93,8 @@ TEST(CliCommands, SameStateHashForOneAndTwoThreads) {
   for (int threads = 1; threads <= 2; ++threads) {
     test::TempDir out;
     const auto r = run_flumen("run " + kScene + " --out " + out.path().string() + " --threads " +
-                              std::to_string(threads) + " --set run.max_steps=300 --set output.frame_interval=0");
+                              std::to_string(threads) +
+                              " --set run.max_steps=300 --set output.frame_interval=0");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     hashes[threads - 1] = test::read_json(out.file("summary.json"))["state_hash"];
   }

@@ -18,7 +18,8 @@ struct BadScene {
 
 void expect_error(const test::CommandResult& r, const std::string& fragment) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(fragment), std::string::npos) << "expected '" << fragment << "' in:\n" << r.output;
+  EXPECT_NE(r.output.find(fragment), std::string::npos) << "expected '" << fragment << "' in:\n"
+                                                        << r.output;
   // One message: a single line starting with "flumen: error:".
   EXPECT_EQ(r.output.rfind("flumen: error: ", 0), 0u) << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
@@ -35,7 +36,8 @@ TEST(CliErrors, UnknownKeyNamesJsonPath) {
   auto s = test::dambreak_scene();
   s["fluid"]["densty"] = 1000;
   BadScene b(s);
-  expect_error(run_flumen("plan " + b.path), b.path + ":/fluid/densty: unknown key; allowed keys: density, gravity");
+  expect_error(run_flumen("plan " + b.path),
+               b.path + ":/fluid/densty: unknown key; allowed keys: density, gravity");
 }
 
 TEST(CliErrors, WrongTypeNamesJsonPathAndExpectedType) {
@@ -57,7 +59,9 @@ TEST(CliErrors, UnknownComponentListsKnownOnesAndSuggests) {
   s["kernel"]["type"] = "kernel.cubic_splin";
   BadScene b(s);
   const auto r = run_flumen("plan " + b.path);
-  expect_error(r, b.path + ":/kernel/type: unknown component 'kernel.cubic_splin'; known kernel components: ");
+  expect_error(
+      r,
+      b.path + ":/kernel/type: unknown component 'kernel.cubic_splin'; known kernel components: ");
   EXPECT_NE(r.output.find("kernel.wendland_c2"), std::string::npos);
   EXPECT_NE(r.output.find("did you mean 'kernel.cubic_spline'?"), std::string::npos);
 }
@@ -80,14 +84,16 @@ TEST(CliErrors, AbiMismatchIsRefusedBeforeRegistration) {
 }
 
 TEST(CliErrors, MissingSceneFile) {
-  expect_error(run_flumen("run /nonexistent/scene.json"), "/nonexistent/scene.json: cannot open scene file");
+  expect_error(run_flumen("run /nonexistent/scene.json"),
+               "/nonexistent/scene.json: cannot open scene file");
 }
 
 TEST(CliErrors, WrongKindOfComponentInASection) {
   auto s = test::dambreak_scene();
   s["kernel"]["type"] = "eos.tait";
   BadScene b(s);
-  expect_error(run_flumen("plan " + b.path), ":/kernel/type: 'eos.tait' is a eos component, expected a kernel");
+  expect_error(run_flumen("plan " + b.path),
+               ":/kernel/type: 'eos.tait' is a eos component, expected a kernel");
 }
 
 TEST(CliErrors, RejectedSceneLeavesEarlierResultsIntact) {
@@ -117,9 +123,10 @@ TEST(CliErrors, NonFiniteStateStopsWithStepParticleAndField) {
   // Given the dam break with a time step 40 times the stable one,
   BadScene b(test::dambreak_scene());
   test::TempDir out;
-  const auto r = run_flumen("run " + b.path + " --out " + out.path().string() +
-                            " --set integrator.fixed_time_step=0.001 --set output.frame_interval=0.001"
-                            " --log-level warn");
+  const auto r =
+      run_flumen("run " + b.path + " --out " + out.path().string() +
+                 " --set integrator.fixed_time_step=0.001 --set output.frame_interval=0.001"
+                 " --log-level warn");
   // Then the run stops with exit code 3 and names step, particle and field,
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("flumen: error: run stopped: step "), std::string::npos) << r.output;
@@ -142,6 +149,22 @@ TEST(CliErrors, NonFiniteStateStopsWithStepParticleAndField) {
     ++frames;
   }
   EXPECT_GE(frames, 1u);
+}
+
+}  // namespace
+}  // namespace flumen
+
+namespace flumen {
+namespace {
+
+TEST(CliErrors, DuplicateComponentNameReportsBothLibraries) {
+  const auto r = test::run_flumen("plugins --plugin-path " FLUMEN_TEST_DUPLICATE_PLUGIN_DIR);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("component 'kernel.cubic_spline' is provided twice: by "),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("libflumen_test_duplicate.so"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("libflumen_kernels.so"), std::string::npos) << r.output;
 }
 
 }  // namespace

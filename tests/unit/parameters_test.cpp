@@ -17,7 +17,8 @@ const Schema& schema() {
 
 std::string error_of(const char* text) {
   try {
-    validate_parameters(schema(), nlohmann::json::parse(text), "s.json", "/viscosity", "viscosity.artificial", 2);
+    validate_parameters(schema(), nlohmann::json::parse(text), "s.json", "/viscosity",
+                        "viscosity.artificial", 2);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -25,7 +26,8 @@ std::string error_of(const char* text) {
 }
 
 TEST(Parameters, DefaultsFillMissingKeys) {
-  const auto p = validate_parameters(schema(), nlohmann::json::parse(R"({"type": "x"})"), "s.json", "/v", "x", 2);
+  const auto p = validate_parameters(schema(), nlohmann::json::parse(R"({"type": "x"})"), "s.json",
+                                     "/v", "x", 2);
   EXPECT_DOUBLE_EQ(p.number("alpha"), 0.1);
   EXPECT_EQ(p.integer("layers"), 3);
   EXPECT_EQ(p.string("form"), "seed");
@@ -33,23 +35,28 @@ TEST(Parameters, DefaultsFillMissingKeys) {
 }
 
 TEST(Parameters, OutOfRangeNamesPathRangeAndComponent) {
-  EXPECT_EQ(error_of(R"({"alpha": 3.0})"), "s.json:/viscosity/alpha: 3.0 is outside [0, 1] (viscosity.artificial)");
+  EXPECT_EQ(error_of(R"({"alpha": 3.0})"),
+            "s.json:/viscosity/alpha: 3.0 is outside [0, 1] (viscosity.artificial)");
 }
 
 TEST(Parameters, UnknownKeyListsAllowedKeys) {
   EXPECT_EQ(error_of(R"({"alpah": 0.1})"),
-            "s.json:/viscosity/alpah: unknown key (viscosity.artificial); allowed keys: alpha, layers, form, g");
+            "s.json:/viscosity/alpah: unknown key (viscosity.artificial); allowed keys: alpha, "
+            "layers, form, g");
 }
 
 TEST(Parameters, WrongTypeSaysWhatWasExpected) {
-  EXPECT_EQ(error_of(R"({"alpha": "big"})"),
-            "s.json:/viscosity/alpha: \"big\" is a string, expected a number (viscosity.artificial)");
-  EXPECT_EQ(error_of(R"({"layers": 2.5})"),
-            "s.json:/viscosity/layers: 2.5 is a number, expected an integer (viscosity.artificial)");
+  EXPECT_EQ(
+      error_of(R"({"alpha": "big"})"),
+      "s.json:/viscosity/alpha: \"big\" is a string, expected a number (viscosity.artificial)");
+  EXPECT_EQ(
+      error_of(R"({"layers": 2.5})"),
+      "s.json:/viscosity/layers: 2.5 is a number, expected an integer (viscosity.artificial)");
   EXPECT_EQ(error_of(R"({"g": [1, 2, 3]})"),
             "s.json:/viscosity/g: [1,2,3] has 3 entries, expected 2 (viscosity.artificial)");
-  EXPECT_EQ(error_of(R"({"form": "fancy"})"),
-            "s.json:/viscosity/form: 'fancy' is not one of: seed, symmetric (viscosity.artificial)");
+  EXPECT_EQ(
+      error_of(R"({"form": "fancy"})"),
+      "s.json:/viscosity/form: 'fancy' is not one of: seed, symmetric (viscosity.artificial)");
 }
 
 }  // namespace

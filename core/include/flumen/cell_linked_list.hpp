@@ -68,7 +68,6 @@ class CellLinkedList {
   double inv_cell_ = 1;
   std::array<int, 3> n_{1, 1, 1};
   std::vector<std::uint32_t> cell_of_, order_, cell_start_, cursor_;
-
 };
 
 extern template class CellLinkedList<2>;

@@ -43,8 +43,7 @@ class Registry {
  public:
   void add_kernel(ComponentInfo info, KernelFactory factory);
   void add_equation_of_state(ComponentInfo info, EosFactory factory);
-  void add_component(ComponentInfo info, ComponentFactory<2> make_2d,
-                     ComponentFactory<3> make_3d);
+  void add_component(ComponentInfo info, ComponentFactory<2> make_2d, ComponentFactory<3> make_3d);
   // For a class template C<D> constructible from Parameters.
   template <template <int> class C>
   void add_component(ComponentInfo info) {
@@ -74,14 +73,13 @@ struct FlumenPluginInfo {
 // Defines the two entry points of a plugin library: its ABI/build tag, and the
 // function that registers its components. Use once per library:
 //   FLUMEN_PLUGIN(my_plugin, registry) { registry.add_kernel(...); }
-#define FLUMEN_PLUGIN(library, registry_name)                                       \
-  FLUMEN_PLUGIN_EXPORT const ::flumen::FlumenPluginInfo* flumen_plugin_info() {    \
-    static const ::flumen::FlumenPluginInfo info{FLUMEN_PLUGIN_ABI, FLUMEN_BUILD_TAG, \
-                                                 #library};                          \
-    return &info;                                                                    \
-  }                                                                                  \
-  static void flumen_register_impl(::flumen::Registry& registry_name);               \
-  FLUMEN_PLUGIN_EXPORT void flumen_plugin_register(::flumen::Registry& registry) {   \
-    flumen_register_impl(registry);                                                  \
-  }                                                                                  \
+#define FLUMEN_PLUGIN(library, registry_name)                                                    \
+  FLUMEN_PLUGIN_EXPORT const ::flumen::FlumenPluginInfo* flumen_plugin_info() {                  \
+    static const ::flumen::FlumenPluginInfo info{FLUMEN_PLUGIN_ABI, FLUMEN_BUILD_TAG, #library}; \
+    return &info;                                                                                \
+  }                                                                                              \
+  static void flumen_register_impl(::flumen::Registry& registry_name);                           \
+  FLUMEN_PLUGIN_EXPORT void flumen_plugin_register(::flumen::Registry& registry) {               \
+    flumen_register_impl(registry);                                                              \
+  }                                                                                              \
   static void flumen_register_impl(::flumen::Registry& registry_name)

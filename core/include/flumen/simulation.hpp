@@ -27,9 +27,9 @@ struct Plan {
 };
 
 struct RunOptions {
-  std::string out_dir;        // empty: results/<scene name>
-  bool write_output = true;   // frames, probes, summary
-  long max_steps = 0;         // overrides run.max_steps when > 0
+  std::string out_dir;       // empty: results/<scene name>
+  bool write_output = true;  // frames, probes, summary
+  long max_steps = 0;        // overrides run.max_steps when > 0
   bool progress = true;
 };
 
@@ -79,6 +79,7 @@ class Simulation {
 };
 
 // 64-bit FNV-1a over bytes, used for state hashes.
-std::uint64_t fnv1a(const void* data, std::size_t bytes, std::uint64_t seed = 14695981039346656037ull);
+std::uint64_t fnv1a(const void* data, std::size_t bytes,
+                    std::uint64_t seed = 14695981039346656037ull);
 
 }  // namespace flumen

@@ -19,13 +19,13 @@ inline constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleKind::wa
 // Constants of a scene, known before any component is constructed (SI units).
 struct SceneConstants {
   int dimension = 2;
-  double spacing = 0;             // dp, initial particle spacing (m)
-  double smoothing_length = 0;    // h (m)
-  double support_radius = 0;      // kappa h (m), from the kernel
-  double density = 1000;          // rho0, reference density (kg/m^3)
+  double spacing = 0;                      // dp, initial particle spacing (m)
+  double smoothing_length = 0;             // h (m)
+  double support_radius = 0;               // kappa h (m), from the kernel
+  double density = 1000;                   // rho0, reference density (kg/m^3)
   std::array<double, 3> gravity{0, 0, 0};  // (m/s^2); the last used axis points up
-  double fluid_height = 0;        // largest water depth or fall height in the scene (m)
-  double expected_speed = 0;      // largest flow speed the scene expects (m/s)
+  double fluid_height = 0;                 // largest water depth or fall height in the scene (m)
+  double expected_speed = 0;               // largest flow speed the scene expects (m/s)
 
   template <int D>
   Vec<D> gravity_vector() const {
