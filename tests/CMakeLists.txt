@@ -7,6 +7,7 @@ set(FLUMEN_TEST_DEFINITIONS
   FLUMEN_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_plugins"
   FLUMEN_TEST_DUPLICATE_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_plugins_duplicate")
 
+include(GoogleTest)
 function(flumen_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE flumen::core GTest::gtest_main)
@@ -14,10 +15,9 @@ function(flumen_test name label)
   target_compile_options(${name} PRIVATE ${FLUMEN_WARNINGS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_dependencies(${name} flumen flumen_kernels flumen_eos flumen_fluid flumen_viscosity
-                   flumen_boundaries flumen_integrators flumen_probes)
-  add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES LABELS ${label}
-    ENVIRONMENT "FLUMEN_PLUGIN_PATH=;GTEST_COLOR=no")
+                   flumen_boundaries flumen_integrators flumen_probes flumen_diffusion flumen_motions)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS ${label} TIMEOUT 1500 ENVIRONMENT "FLUMEN_PLUGIN_PATH=;GTEST_COLOR=no")
 endfunction()
 
 # Plugins used only by tests: a wrong ABI number, and a manifest whose library is missing.
@@ -40,8 +40,7 @@ flumen_test(unit_tests unit
   plugins/integrator_test.cpp)
 flumen_test(cli_tests unit unit/cli_errors_test.cpp unit/cli_commands_test.cpp)
 add_dependencies(cli_tests flumen_test_wrong_abi)
-flumen_test(regression_tests regression regression/dambreak2d_test.cpp)
-set_tests_properties(regression_tests PROPERTIES TIMEOUT 1500)
+flumen_test(regression_tests regression regression/dambreak2d_test.cpp regression/still_water_test.cpp)
 
 # Out-of-tree plugin: install the core to a temporary prefix, build examples/ against it.
 add_test(NAME example_plugin_out_of_tree

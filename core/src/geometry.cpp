@@ -24,8 +24,13 @@ std::vector<GeometryObject> parse_geometry(const Scene& scene) {
       throw InputError(
           scene_error(scene.file, path + "/type",
                       "unknown geometry type '" + type + "'; known: fluid_box, wall_box"));
-    GeometryObject obj{type, path,
+    GeometryObject obj{type, path, "",
                        validate_parameters(*schema, o, scene.file, path, type, scene.dimension)};
+    obj.name = obj.params.string("name").empty() ? type + "_" + std::to_string(k) : obj.params.string("name");
+    for (const auto& other : objects)
+      if (other.name == obj.name)
+        throw InputError(scene_error(scene.file, path + "/name",
+                                     "'" + obj.name + "' is already the name of " + other.path));
     const auto& lo = obj.params.vector("min");
     const auto& hi = obj.params.vector("max");
     for (int d = 0; d < scene.dimension; ++d)
@@ -61,7 +66,9 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
   std::vector<Vec<D>> x, u;
   std::vector<double> rho;
   std::vector<std::uint8_t> kind;
-  for (const auto& o : objects) {
+  std::vector<std::uint32_t> group;
+  for (std::uint32_t object = 0; object < objects.size(); ++object) {
+    const auto& o = objects[object];
     Vec<D> lo, hi;
     for (int d = 0; d < D; ++d)
       lo[d] = o.params.vector("min")[d], hi[d] = o.params.vector("max")[d];
@@ -90,6 +97,7 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
             rho.push_back(o.params.boolean("hydrostatic") ? eos.density_of(c.density * g * depth)
                                                           : c.density);
             kind.push_back(kFluid);
+            group.push_back(object);
           }
     } else {
       const long layers =
@@ -116,6 +124,7 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
             u.push_back(Vec<D>::Zero());
             rho.push_back(c.density);
             kind.push_back(kWall);
+            group.push_back(object);
           }
     }
   }
@@ -133,6 +142,7 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
     pm[i] = c.density * volume;
     pk[i] = kind[i];
     pid[i] = i;
+    p.group()[i] = group[i];
   }
 }
 

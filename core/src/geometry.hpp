@@ -14,6 +14,7 @@ namespace flumen {
 struct GeometryObject {
   std::string type;  // fluid_box | wall_box
   std::string path;  // JSON pointer in the scene, for messages
+  std::string name;  // unique; particles of object k carry group k
   Parameters params;
 };
 

@@ -11,6 +11,7 @@ ParticleStore<D>::ParticleStore() {
   for (const char* name : {"position", "velocity", "acceleration"}) add_vector(name, "core");
   info_.push_back({"kind", "core", false});
   info_.push_back({"id", "core", false});
+  info_.push_back({"group", "core", false});
 }
 
 template <int D>
@@ -19,6 +20,7 @@ void ParticleStore<D>::resize(std::size_t n) {
   for (auto& v : vectors_) v.resize(n, VecD::Zero());
   kind_.resize(n, kFluid);
   id_.resize(n, 0);
+  group_.resize(n, 0);
   scratch_scalar_.resize(n);
   scratch_vector_.resize(n);
   scratch_id_.resize(n);
@@ -50,7 +52,7 @@ VectorField ParticleStore<D>::add_vector(const std::string& name, const std::str
 
 template <int D>
 bool ParticleStore<D>::has_field(const std::string& name) const {
-  if (name == "kind" || name == "id") return true;
+  if (name == "kind" || name == "id" || name == "group") return true;
   return find_scalar(name).index >= 0 || find_vector(name).index >= 0;
 }
 
@@ -81,16 +83,17 @@ void ParticleStore<D>::permute(std::span<const std::uint32_t> order) {
   }
   for (std::size_t i = 0; i < n; ++i) scratch_id_[i] = id_[order[i]];
   id_.swap(scratch_id_);
-  // kind reuses the id scratch's storage pattern: small, do it directly.
-  std::vector<std::uint8_t>& k = kind_;
-  for (std::size_t i = 0; i < n; ++i) scratch_scalar_[i] = k[order[i]];
-  for (std::size_t i = 0; i < n; ++i) k[i] = static_cast<std::uint8_t>(scratch_scalar_[i]);
+  // kind and group go through the id scratch (both fit in 64 bits).
+  for (std::size_t i = 0; i < n; ++i) scratch_id_[i] = kind_[order[i]];
+  for (std::size_t i = 0; i < n; ++i) kind_[i] = static_cast<std::uint8_t>(scratch_id_[i]);
+  for (std::size_t i = 0; i < n; ++i) scratch_id_[i] = group_[order[i]];
+  for (std::size_t i = 0; i < n; ++i) group_[i] = static_cast<std::uint32_t>(scratch_id_[i]);
 }
 
 template <int D>
 std::size_t ParticleStore<D>::bytes_per_particle() const {
   return scalars_.size() * sizeof(double) + vectors_.size() * sizeof(VecD) + 1 +
-         sizeof(std::uint64_t);
+         sizeof(std::uint64_t) + sizeof(std::uint32_t);
 }
 
 template class ParticleStore<2>;

@@ -231,6 +231,7 @@ const Schema& domain_schema() {
 
 const Schema& fluid_box_schema() {
   static const Schema s = {
+      text("name", "", "name of the object, for motions and probes (default: fluid_box_<index>)"),
       required(vector("min", {}, "m", "lower corner of the fluid block")),
       required(vector("max", {}, "m", "upper corner; particles sit at (i + 1/2) dp from min")),
       boolean("hydrostatic", true, "initialise density hydrostatically from the block's top"),
@@ -241,6 +242,7 @@ const Schema& fluid_box_schema() {
 
 const Schema& wall_box_schema() {
   static const Schema s = {
+      text("name", "", "name of the object, for motions and probes (default: wall_box_<index>)"),
       required(vector("min", {}, "m", "lower corner of the inner (fluid-side) face of the tank")),
       required(vector("max", {}, "m", "upper corner of the inner face")),
       integer("layers", 0, "wall particle layers; 0: enough to cover the kernel support", 0, 20),

@@ -138,6 +138,9 @@ class SimulationImpl final : public Simulation {
   std::vector<std::pair<std::string, std::vector<std::string>>> probe_outputs_;
   std::vector<std::unique_ptr<std::ofstream>> probe_files_;
 
+  std::vector<std::string> object_names_;
+  bool wall_state_claimed_ = false;
+  std::string wall_state_owner_;
   Vec<D> domain_lo_, domain_hi_;
   double end_time_ = 0, frame_interval_ = 0, progress_interval_ = 2;
   long max_steps_ = 0, reorder_interval_ = 1;
@@ -161,6 +164,20 @@ class SimulationImpl<D>::Setup final : public SetupContext<D> {
   const Kernel& kernel() const override { return *sim_.kernel_; }
   const EquationOfState& eos() const override { return *sim_.eos_; }
   const std::string& component_name() const override { return name_; }
+  std::uint32_t object_index(const std::string& name) const override {
+    for (std::size_t k = 0; k < sim_.object_names_.size(); ++k)
+      if (sim_.object_names_[k] == name) return static_cast<std::uint32_t>(k);
+    std::string known;
+    for (const auto& n : sim_.object_names_) known += (known.empty() ? "" : ", ") + n;
+    throw InputError("no geometry object is named '" + name + "'; objects: " + known);
+  }
+  void claim_wall_state() override {
+    if (sim_.wall_state_claimed_)
+      throw InputError(name_ + " and " + sim_.wall_state_owner_ +
+                       " both set the wall pressure: name one wall method");
+    sim_.wall_state_claimed_ = true;
+    sim_.wall_state_owner_ = name_;
+  }
   void add_stage(Stage<D> stage) override {
     sim_.stages_.push_back({std::move(stage), name_, 0.0});
   }
@@ -250,6 +267,7 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
   const Parameters output = section("output", output_schema());
   const Parameters run = section("run", run_schema());
   const auto geometry = parse_geometry(scene_);
+  for (const auto& o : geometry) object_names_.push_back(o.name);
 
   // Every component block is validated against its manifest schema before any
   // library is loaded.
@@ -324,25 +342,13 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
   skin_ = disc.number("neighbour_skin") * constants_.smoothing_length;
   cells_.configure(domain_lo_, domain_hi_, constants_.support_radius + skin_);
 
-  // Core stages: the equation of state (state phase) and the reset of the rates to
-  // gravity (rates phase), then what the components contribute.
-  stages_.push_back({Stage<D>{"equation_of_state",
-                              Phase::state,
-                              {"density"},
-                              {"pressure"},
-                              {},
-                              [this](StepContext<D>& c) {
-                                auto rho = c.particles.density();
-                                auto p = c.particles.pressure();
-                                for_each_block(rho.size(), [&](std::size_t b, std::size_t e) {
-                                  c.eos.pressure(rho.subspan(b, e - b), p.subspan(b, e - b));
-                                });
-                              }},
-                     eos_c.name, 0.0});
+  // Core stage: reset of the rates to gravity for fluid particles (rates phase); the
+  // equation-of-state stage is added after the components (it skips walls whose
+  // state a boundary component sets).
   stages_.push_back({Stage<D>{"reset_rates",
                               Phase::rates,
                               {"kind"},
-                              {"acceleration", "density_rate"},
+                              {"acceleration@fluid", "density_rate"},
                               {},
                               [this](StepContext<D>& c) {
                                 auto a = c.particles.acceleration();
@@ -350,7 +356,7 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
                                 auto kind = c.particles.kind();
                                 const Vec<D> g = constants_.gravity_vector<D>();
                                 for_each_particle(a.size(), [&](std::size_t i) {
-                                  a[i] = kind[i] == kFluid ? g : Vec<D>::Zero();
+                                  if (kind[i] == kFluid) a[i] = g;
                                   d[i] = 0;
                                 });
                               }},
@@ -376,42 +382,86 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
     throw InputError(
         scene_error(file, "/integrator", integ_c.name + " did not provide an integrator"));
   for (const auto& c : others) make(c);
+  const bool fluid_only = wall_state_claimed_;
+  stages_.push_back(
+      {Stage<D>{"equation_of_state",
+                Phase::state,
+                {fluid_only ? "density@fluid" : "density", "kind"},
+                {fluid_only ? "pressure@fluid" : "pressure"},
+                {},
+                [this, fluid_only](StepContext<D>& c) {
+                  auto rho = c.particles.density();
+                  auto p = c.particles.pressure();
+                  const auto kind = c.particles.kind();
+                  for_each_block(rho.size(), [&](std::size_t b, std::size_t e) {
+                    if (!fluid_only) {
+                      c.eos.pressure(rho.subspan(b, e - b), p.subspan(b, e - b));
+                      return;
+                    }
+                    for (std::size_t i = b; i < e; ++i)  // runs of fluid particles
+                      if (kind[i] == kFluid) {
+                        std::size_t j = i;
+                        while (j < e && kind[j] == kFluid) ++j;
+                        c.eos.pressure(rho.subspan(i, j - i), p.subspan(i, j - i));
+                        i = j;
+                      }
+                  });
+                }},
+       eos_c.name, 0.0});
   order_stages();
 }
 
 template <int D>
 void SimulationImpl<D>::order_stages() {
-  // Every field a stage reads must exist; within a phase, writers of a field run
-  // before those accumulating into it, and both before its readers.
+  // Every field a stage reads must exist. Within a phase, for each field: plain
+  // writers run first, then stages that update it (list it in both reads and writes,
+  // e.g. a wall-only override) or accumulate into it, then plain readers. Two plain
+  // writers of one field in one phase are an error.
   for (const auto& s : stages_)
     for (const auto& f : s.stage.reads)
-      if (!particles_.has_field(f))
+      if (!particles_.has_field(f.substr(0, f.find('@'))))
         throw InputError(scene_error(scene_.file, "/components",
                                      "stage '" + s.stage.name + "' of " + s.component +
-                                         " reads field '" + f +
-                                         "' that no named component provides"));
+                                         " reads field '" + f + "' that no named component provides"));
+  // "x@g" overlaps "x" and "x@g"; "x" overlaps every "x@...".
+  auto overlap = [](const std::string& a, const std::string& b) {
+    const auto pa = a.find('@'), pb = b.find('@');
+    if (a.substr(0, pa) != b.substr(0, pb)) return false;
+    return pa == std::string::npos || pb == std::string::npos || a.substr(pa) == b.substr(pb);
+  };
+  auto has = [&](const std::vector<std::string>& v, const std::string& f) {
+    return std::any_of(v.begin(), v.end(), [&](const std::string& x) { return overlap(x, f); });
+  };
+  auto plain_writer = [&](const Stage<D>& s, const std::string& f) {
+    return has(s.writes, f) && !has(s.reads, f);
+  };
+  auto modifier = [&](const Stage<D>& s, const std::string& f) {
+    return has(s.accumulates, f) || (has(s.writes, f) && has(s.reads, f));
+  };
+  auto plain_reader = [&](const Stage<D>& s, const std::string& f) {
+    return has(s.reads, f) && !has(s.writes, f) && !has(s.accumulates, f);
+  };
   std::vector<StageEntry> ordered;
   for (int ph = 0; ph < kPhaseCount; ++ph) {
     std::vector<std::size_t> in;
     for (std::size_t k = 0; k < stages_.size(); ++k)
       if (static_cast<int>(stages_[k].stage.phase) == ph) in.push_back(k);
-    auto has = [](const std::vector<std::string>& v, const std::string& f) {
-      return std::find(v.begin(), v.end(), f) != v.end();
-    };
     for (std::size_t a = 0; a < in.size(); ++a)
       for (std::size_t b = 0; b < a; ++b)
         for (const auto& f : stages_[in[a]].stage.writes)
-          if (has(stages_[in[b]].stage.writes, f))
+          if (plain_writer(stages_[in[a]].stage, f) && plain_writer(stages_[in[b]].stage, f))
             throw InputError(scene_error(
                 scene_.file, "/components",
                 "field '" + f + "' is written in phase " + to_string(static_cast<Phase>(ph)) +
                     " by both " + stages_[in[b]].component + " (" + stages_[in[b]].stage.name +
                     ") and " + stages_[in[a]].component + " (" + stages_[in[a]].stage.name + ")"));
     auto before = [&](const Stage<D>& a, const Stage<D>& b) {  // must a run before b?
-      for (const auto& f : a.writes)
-        if (has(b.accumulates, f) || has(b.reads, f)) return true;
-      for (const auto& f : a.accumulates)
-        if (has(b.reads, f) && !has(b.accumulates, f)) return true;
+      auto fields = a.writes;
+      fields.insert(fields.end(), a.accumulates.begin(), a.accumulates.end());
+      for (const auto& f : fields) {
+        if (plain_writer(a, f) && (modifier(b, f) || plain_reader(b, f))) return true;
+        if (modifier(a, f) && plain_reader(b, f)) return true;
+      }
       return false;
     };
     std::vector<bool> done(in.size(), false);

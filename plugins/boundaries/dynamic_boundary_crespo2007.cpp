@@ -2,7 +2,7 @@
 #include <algorithm>
 
 #include "flumen/parallel.hpp"
-#include "flumen/registry.hpp"
+#include "boundaries.hpp"
 
 namespace flumen {
 namespace {
@@ -18,7 +18,7 @@ class DynamicBoundaryCrespo2007 final : public Component<D> {
   void setup(SetupContext<D>& s) override {
     rho0_ = s.constants().density;
     s.add_stage(
-        {"wall_density_clamp", Phase::state, {"kind"}, {"density"}, {}, [this](StepContext<D>& c) {
+        {"wall_density_clamp", Phase::state, {"kind", "density@wall"}, {"density@wall"}, {}, [this](StepContext<D>& c) {
            auto rho = c.particles.density();
            const auto kind = c.particles.kind();
            for_each_particle(rho.size(), [&](std::size_t i) {
@@ -58,12 +58,14 @@ class DynamicBoundaryCrespo2007 final : public Component<D> {
 }  // namespace
 }  // namespace flumen
 
-FLUMEN_PLUGIN(flumen_boundaries, registry) {
-  using namespace flumen;
+namespace flumen::boundaries {
+
+void register_dynamic(Registry& registry) {
   registry.add_component<DynamicBoundaryCrespo2007>(
-      {"boundary.dynamic",
-       "boundary",
+      {"boundary.dynamic", "boundary",
        "dynamic boundary particles: walls evolve density by continuity and the EOS",
        "Crespo, Gomez-Gesteira & Dalrymple (2007) CMC 5(3):173; PHYSICS.md 5c",
        {}});
 }
+
+}  // namespace flumen::boundaries

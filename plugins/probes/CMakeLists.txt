@@ -1,4 +1,4 @@
 flumen_add_plugin(flumen_probes OUTPUT_DIRECTORY ${FLUMEN_PLUGIN_OUTPUT_DIR}
-  SOURCES front_probe.cpp)
+  SOURCES probes_plugin.cpp)
 install(TARGETS flumen_probes LIBRARY DESTINATION ${FLUMEN_PLUGIN_DIR})
 install(FILES ${FLUMEN_PLUGIN_OUTPUT_DIR}/flumen_probes.manifest.json DESTINATION ${FLUMEN_PLUGIN_DIR})

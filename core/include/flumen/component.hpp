@@ -1,6 +1,7 @@
 // What a component contributes to a run: fields, stages in fixed phases, time-step limits.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -25,7 +26,11 @@ template <int D>
 struct StepContext;
 
 // One unit of work in a phase, with the fields it reads and writes. `accumulates`
-// lists fields it adds into (several stages may accumulate into one field).
+// lists fields it adds into (several stages may accumulate into one field). A field
+// may be qualified by particle kind, "pressure@wall": it then overlaps only
+// "pressure" and "pressure@wall". Per field, the core runs plain writers first, then
+// stages that update it (list it in reads and writes) or accumulate into it, then
+// plain readers; two plain writers of overlapping fields in a phase are an error.
 template <int D>
 struct Stage {
   std::string name;
@@ -77,6 +82,12 @@ class SetupContext {
   virtual const Kernel& kernel() const = 0;
   virtual const EquationOfState& eos() const = 0;
   virtual const std::string& component_name() const = 0;
+  // Index of the named geometry object (the `group` of its particles); throws an
+  // InputError listing the names when there is none.
+  virtual std::uint32_t object_index(const std::string& name) const = 0;
+  // Declares that this component sets the density and pressure of wall particles:
+  // the core's equation-of-state stage then covers fluid particles only.
+  virtual void claim_wall_state() = 0;
   virtual void add_stage(Stage<D> stage) = 0;
   virtual void add_time_step_limit(std::string name, TimeStepLimit<D> limit) = 0;
   virtual void set_integrator(IntegratorFunction<D> integrator) = 0;

@@ -19,7 +19,8 @@ struct VectorField {
 };
 
 // All particles of a run, one array per field. Built-in: position, velocity,
-// acceleration (vectors), density, pressure, mass, density_rate (scalars), kind, id.
+// acceleration (vectors), density, pressure, mass, density_rate (scalars), kind, id,
+// group (index of the scene's geometry object the particle came from).
 // Other columns exist only if a loaded component registers them. Spans are valid
 // until the next reorder (between steps).
 template <int D>
@@ -55,6 +56,7 @@ class ParticleStore {
   std::span<double> density_rate() { return scalar(kDensityRate); }
   std::span<std::uint8_t> kind() { return kind_; }
   std::span<std::uint64_t> id() { return id_; }
+  std::span<std::uint32_t> group() { return group_; }
   std::span<const VecD> position() const { return vector(kPosition); }
   std::span<const VecD> velocity() const { return vector(kVelocity); }
   std::span<const double> density() const { return scalar(kDensity); }
@@ -62,6 +64,7 @@ class ParticleStore {
   std::span<const double> mass() const { return scalar(kMass); }
   std::span<const std::uint8_t> kind() const { return kind_; }
   std::span<const std::uint64_t> id() const { return id_; }
+  std::span<const std::uint32_t> group() const { return group_; }
 
   // Reorders every column: new[i] = old[order[i]]. Uses preallocated scratch.
   void permute(std::span<const std::uint32_t> order);
@@ -80,6 +83,7 @@ class ParticleStore {
   std::vector<double> scalar_initial_;
   std::vector<std::uint8_t> kind_;
   std::vector<std::uint64_t> id_;
+  std::vector<std::uint32_t> group_;
   std::vector<FieldInfo> info_;
   std::vector<std::string> scalar_names_, vector_names_;
   std::vector<double> scratch_scalar_;

@@ -1,0 +1,11 @@
+// Registration of the solid-boundary family.
+#pragma once
+
+#include "flumen/registry.hpp"
+
+namespace flumen::boundaries {
+
+void register_dynamic(Registry& registry);
+void register_dummy(Registry& registry);
+
+}  // namespace flumen::boundaries

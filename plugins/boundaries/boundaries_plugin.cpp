@@ -1,0 +1,7 @@
+// Entry points of libflumen_boundaries.
+#include "boundaries.hpp"
+
+FLUMEN_PLUGIN(flumen_boundaries, registry) {
+  flumen::boundaries::register_dynamic(registry);
+  flumen::boundaries::register_dummy(registry);
+}

@@ -1,0 +1,84 @@
+// Fixed dummy wall particles with extrapolated pressure (Adami, Hu & Adams 2012).
+#include <algorithm>
+
+#include "boundaries.hpp"
+#include "flumen/parallel.hpp"
+
+namespace flumen {
+namespace {
+
+// Each rate evaluation, wall particle w takes the Shepard-weighted pressure of its
+// fluid neighbours f plus the hydrostatic (and wall-acceleration) correction
+// (Adami et al. 2012, eq. 27; PHYSICS.md 5c):
+//   p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf] / sum_f W_wf,  x_wf = x_w - x_f,
+// and rho_w = EOS^-1(p_w); with no fluid neighbour p_w = 0, rho_w = rho0. The fluid
+// feels the walls through the ordinary momentum and viscosity sums; in continuity the
+// wall moves with its prescribed velocity. Negative extrapolated pressures are kept
+// unless `clamp_negative` (which prevents the wall from pulling fluid).
+template <int D>
+class DummyBoundaryAdami2012 final : public Component<D> {
+ public:
+  explicit DummyBoundaryAdami2012(const Parameters& p) : clamp_(p.boolean("clamp_negative")) {}
+  void setup(SetupContext<D>& s) override {
+    s.claim_wall_state();
+    g_ = s.constants().template gravity_vector<D>();
+    rho0_ = s.constants().density;
+    s.add_stage({"wall_pressure_extrapolation",
+                 Phase::state,
+                 {"position", "pressure@fluid", "density@fluid", "acceleration@wall", "kind"},
+                 {"pressure@wall", "density@wall"},
+                 {},
+                 [this](StepContext<D>& c) { run(c); }});
+  }
+
+ private:
+  void run(StepContext<D>& c) const {
+    auto& P = c.particles;
+    const auto x = P.position();
+    const auto a = P.acceleration();
+    const auto kind = P.kind();
+    auto p = P.pressure();
+    auto rho = P.density();
+    const auto& nl = c.neighbours;
+    for_each_particle(P.size(), [&](std::size_t w) {
+      if (kind[w] != kWall) return;
+      double sum_w = 0, sum_p = 0;
+      Vec<D> sum_rx = Vec<D>::Zero();
+      for (std::size_t k = nl.begin(w); k < nl.end(w); ++k) {
+        const std::uint32_t f = nl.j[k];
+        if (kind[f] != kFluid) continue;
+        const double W = nl.w[k];
+        sum_w += W;
+        sum_p += p[f] * W;
+        sum_rx += (rho[f] * W) * (x[w] - x[f]);
+      }
+      if (sum_w <= 0) {
+        p[w] = 0;
+        rho[w] = rho0_;
+        return;
+      }
+      double pw = (sum_p + (g_ - a[w]).dot(sum_rx)) / sum_w;
+      if (clamp_) pw = std::max(pw, 0.0);
+      p[w] = pw;
+      rho[w] = c.eos.density_of(pw);
+    });
+  }
+  bool clamp_;
+  Vec<D> g_;
+  double rho0_ = 1000;
+};
+
+}  // namespace
+
+namespace boundaries {
+
+void register_dummy(Registry& registry) {
+  registry.add_component<DummyBoundaryAdami2012>(
+      {"boundary.dummy", "boundary",
+       "fixed dummy wall particles, pressure extrapolated from the fluid with the hydrostatic term",
+       "Adami, Hu & Adams (2012) J. Comput. Phys. 231:7057, eqs. 27-28; PHYSICS.md 5c",
+       {boolean("clamp_negative", false, "set negative extrapolated wall pressures to zero")}});
+}
+
+}  // namespace boundaries
+}  // namespace flumen

@@ -1,0 +1,127 @@
+// Probes: surge front and the fluid force on a wall object.
+#include <cmath>
+
+#include "flumen/error.hpp"
+#include "flumen/parallel.hpp"
+#include "flumen/registry.hpp"
+
+namespace flumen {
+namespace {
+
+// x_front = max over fluid particles of (x_i[axis] - origin) + dp/2: the particle centre
+// plus half a spacing, i.e. the edge of its volume (as the dam-break literature measures
+// the toe). Sampled every `interval` seconds of simulated time into probes/<name>.csv.
+template <int D>
+class FrontProbe final : public Component<D> {
+ public:
+  explicit FrontProbe(const Parameters& p)
+      : name_(p.string("name")),
+        interval_(p.number("interval")),
+        origin_(p.number("origin")),
+        axis_(static_cast<int>(p.integer("axis"))) {}
+  void setup(SetupContext<D>& s) override {
+    if (axis_ >= D)
+      throw InputError("/axis: " + std::to_string(axis_) + " is not an axis of a " +
+                       std::to_string(D) + "D scene");
+    half_dp_ = 0.5 * s.constants().spacing;
+    probe_ = s.add_probe_output(name_, {"x_front"});
+    s.add_stage(
+        {"front:" + name_, Phase::observe, {"position", "kind"}, {}, {}, [this](StepContext<D>& c) {
+           if (c.time < next_ * (1 - 1e-9)) return;
+           next_ += interval_;
+           while (next_ <= c.time) next_ += interval_;
+           const auto x = c.particles.position();
+           const auto kind = c.particles.kind();
+           const double front = reduce_max(x.size(), -INFINITY, [&](std::size_t i) {
+             return kind[i] == kFluid ? x[i][axis_] : -INFINITY;
+           });
+           const double v = front - origin_ + half_dp_;
+           c.write_probe(probe_, std::span<const double>(&v, 1));
+         }});
+  }
+
+ private:
+  std::string name_;
+  double interval_, origin_;
+  int axis_;
+  double half_dp_ = 0, next_ = 0;
+  int probe_ = -1;
+};
+
+// Pressure force of the fluid on a wall object (particle walls: dynamic or dummy):
+//   F = sum_{k in object} m_k a_k,  a_k = -sum_{f fluid} m_f (p_k/rho_k^2 + p_f/rho_f^2) grad_k W_kf,
+// the reaction of the pressure term the fluid feels (pairwise antisymmetry; DualSPHysics
+// FtPartsSumAce, PHYSICS.md 7.1), with the neighbour list of the last rate evaluation.
+// Writes probes/<name>.csv with fx, fy (, fz) in N (N per metre of span in 2D).
+template <int D>
+class WallForceProbe final : public Component<D> {
+ public:
+  explicit WallForceProbe(const Parameters& p)
+      : name_(p.string("name")), object_(p.string("object")), interval_(p.number("interval")) {}
+  void setup(SetupContext<D>& s) override {
+    group_ = s.object_index(object_);
+    std::vector<std::string> columns = {"fx", "fy", "fz"};
+    columns.resize(D);
+    probe_ = s.add_probe_output(name_.empty() ? "force_" + object_ : name_, columns);
+    s.add_stage({"wall_force:" + object_, Phase::observe,
+                 {"position", "pressure", "density", "mass", "kind", "group"}, {}, {},
+                 [this](StepContext<D>& c) {
+                   if (c.time < next_ * (1 - 1e-9)) return;
+                   next_ += interval_;
+                   while (next_ <= c.time) next_ += interval_;
+                   const Vec<D> f = force(c);
+                   c.write_probe(probe_, std::span<const double>(f.data(), D));
+                 }});
+  }
+
+ private:
+  Vec<D> force(StepContext<D>& c) const {
+    const auto& P = c.particles;
+    const auto x = P.position();
+    const auto p = P.pressure();
+    const auto rho = P.density();
+    const auto m = P.mass();
+    const auto kind = P.kind();
+    const auto group = P.group();
+    const auto& nl = c.neighbours;
+    Vec<D> total = Vec<D>::Zero();  // sequential: a fixed summation order
+    for (std::size_t k = 0; k < P.size(); ++k) {
+      if (group[k] != group_ || kind[k] != kWall) continue;
+      const double pk = p[k] / (rho[k] * rho[k]);
+      for (std::size_t q = nl.begin(k); q < nl.end(k); ++q) {
+        const std::uint32_t f = nl.j[q];
+        if (kind[f] != kFluid) continue;
+        total -= (m[k] * m[f] * (pk + p[f] / (rho[f] * rho[f])) * nl.f[q]) * (x[k] - x[f]);
+      }
+    }
+    return total;
+  }
+  std::string name_, object_;
+  double interval_;
+  std::uint32_t group_ = 0;
+  double next_ = 0;
+  int probe_ = -1;
+};
+
+}  // namespace
+}  // namespace flumen
+
+FLUMEN_PLUGIN(flumen_probes, registry) {
+  using namespace flumen;
+  registry.add_component<FrontProbe>(
+      {"probe.front",
+       "probe",
+       "surge front: largest fluid coordinate along an axis, plus dp/2",
+       "Koshizuka & Oka (1996); Martin & Moyce (1952)",
+       {text("name", "front", "probe name: writes probes/<name>.csv"),
+        number("interval", 0.001, "s", "simulated time between samples", 0, 1e9),
+        number("origin", 0, "m",
+               "coordinate the front is measured from (inner face of the back wall)"),
+        integer("axis", 0, "axis along which the front advances (0 = x)", 0, 2)}});
+  registry.add_component<WallForceProbe>(
+      {"probe.wall_force", "probe", "pressure force of the fluid on a wall object",
+       "reaction of seed eq. (32) on wall particles; PHYSICS.md 7.1",
+       {required(text("object", "", "name of the wall object (geometry /name)")),
+        text("name", "", "probe name: writes probes/<name>.csv (default: force_<object>)"),
+        number("interval", 0.001, "s", "simulated time between samples", 0, 1e9)}});
+}

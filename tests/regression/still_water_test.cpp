@@ -1,0 +1,69 @@
+// Still-water tank (issue 3): hydrostatic pressure, fluid at rest, no wall penetration.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "flumen/simulation.hpp"
+#include "test_support.hpp"
+
+namespace flumen {
+namespace {
+
+struct StillWaterCase {
+  const char* wall_method;
+  double max_pressure_l2;      // relative L2 of p against rho g (H - z)
+  double max_speed_fraction;   // of sqrt(g H)
+  double min_wall_distance;    // in dp, from the inner wall faces
+};
+
+class StillWater2D : public ::testing::TestWithParam<StillWaterCase> {};
+
+TEST_P(StillWater2D, HydrostaticAtRestAfterTwoSeconds) {
+  const auto& c = GetParam();
+  // Given the shipped tank (H = 0.5 m, dp = H/25) with the wall method under test,
+  auto json = test::read_json(FLUMEN_SOURCE_DIR "/configs/still_water2d.json");
+  json["components"][4]["type"] = c.wall_method;
+  json["output"]["frame_interval"] = 0;
+  test::TempDir dir;
+  test::write_text(dir.file("scene.json"), json.dump());
+  PluginCatalog catalog({FLUMEN_PLUGIN_BUILD_DIR});
+  auto sim = Simulation::create(load_scene(dir.file("scene.json")), catalog);
+  // When it runs for 2 s of physical time,
+  RunOptions o;
+  o.write_output = false;
+  o.progress = false;
+  sim->run(o);
+  const auto s = sim->snapshot();
+  // Then the pressure is hydrostatic, the fluid is at rest and no particle crossed a wall.
+  const double H = 0.5, W = 1.0, g = 9.81, rho0 = 1000, dp = 0.02;
+  double err2 = 0, ref2 = 0, umax = 0, dmin = INFINITY;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < s.id.size(); ++i) {
+    if (s.kind[i] != 0) continue;
+    const double x = s.position[i][0], z = s.position[i][1];
+    const double pex = rho0 * g * (H - z);
+    err2 += (s.pressure[i] - pex) * (s.pressure[i] - pex);
+    ref2 += pex * pex;
+    umax = std::max(umax, std::hypot(s.velocity[i][0], s.velocity[i][1]));
+    dmin = std::min({dmin, x, W - x, z});
+    ++n;
+  }
+  const double l2 = std::sqrt(err2 / ref2), speed = umax / std::sqrt(g * H);
+  std::printf("%s: pressure L2 = %.4f, max speed = %.5f sqrt(gH), min wall distance = %.3f dp (%zu fluid)\n",
+              c.wall_method, l2, speed, dmin / dp, n);
+  EXPECT_EQ(n, 1250u);
+  EXPECT_LE(l2, c.max_pressure_l2);
+  EXPECT_LT(speed, c.max_speed_fraction);
+  EXPECT_GE(dmin, c.min_wall_distance * dp);
+}
+
+INSTANTIATE_TEST_SUITE_P(WallMethods, StillWater2D,
+                         ::testing::Values(StillWaterCase{"boundary.dummy", 0.02, 0.01, 0.25},
+                                           StillWaterCase{"boundary.dynamic", 0.02, 0.01, 0.25}),
+                         [](const auto& info) {
+                           std::string n = info.param.wall_method;
+                           return n.substr(n.find('.') + 1);
+                         });
+
+}  // namespace
+}  // namespace flumen
