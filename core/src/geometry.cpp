@@ -15,15 +15,16 @@ std::vector<GeometryObject> parse_geometry(const Scene& scene) {
     const auto& o = g[k];
     if (!o.is_object() || !o.contains("type") || !o.at("type").is_string())
       throw InputError(scene_error(scene.file, path,
-                                   "expected an object with a \"type\": fluid_box or wall_box"));
+                                   "expected an object with a \"type\": fluid_box, wall_box or wall_block"));
     const std::string type = o.at("type").get<std::string>();
     const Schema* schema = nullptr;
     if (type == "fluid_box") schema = &fluid_box_schema();
     if (type == "wall_box") schema = &wall_box_schema();
+    if (type == "wall_block") schema = &wall_block_schema();
     if (!schema)
-      throw InputError(
-          scene_error(scene.file, path + "/type",
-                      "unknown geometry type '" + type + "'; known: fluid_box, wall_box"));
+      throw InputError(scene_error(
+          scene.file, path + "/type",
+          "unknown geometry type '" + type + "'; known: fluid_box, wall_box, wall_block"));
     GeometryObject obj{type, path, "",
                        validate_parameters(*schema, o, scene.file, path, type, scene.dimension)};
     obj.name = obj.params.string("name").empty() ? type + "_" + std::to_string(k) : obj.params.string("name");
@@ -67,18 +68,27 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
   std::vector<double> rho;
   std::vector<std::uint8_t> kind;
   std::vector<std::uint32_t> group;
+  // Walls start at the hydrostatic density of the fluid column above them (the highest
+  // fluid surface), so that walls whose density evolves start in equilibrium.
+  double surface = -INFINITY;
+  for (const auto& o : objects)
+    if (o.type == "fluid_box") surface = std::max(surface, o.params.vector("max")[D - 1]);
+  auto wall_density = [&](double z) {
+    return z < surface ? eos.density_of(c.density * g * (surface - z)) : c.density;
+  };
   for (std::uint32_t object = 0; object < objects.size(); ++object) {
     const auto& o = objects[object];
     Vec<D> lo, hi;
     for (int d = 0; d < D; ++d)
       lo[d] = o.params.vector("min")[d], hi[d] = o.params.vector("max")[d];
-    if (o.type == "fluid_box") {
+    if (o.type == "fluid_box" || o.type == "wall_block") {
+      const bool fluid = o.type == "fluid_box";
       std::array<long, 3> n{1, 1, 1};
       for (int d = 0; d < D; ++d) n[d] = std::lround((hi[d] - lo[d]) / dp);
       if (n[0] * n[1] * n[2] <= 0)
         throw InputError(o.path + ": fluid box is smaller than one spacing");
       Vec<D> v = Vec<D>::Zero();
-      const auto& vel = o.params.vector("velocity");
+      const auto& vel = fluid ? o.params.vector("velocity") : std::vector<double>{};
       if (!vel.empty()) {
         if (static_cast<int>(vel.size()) != D)
           throw InputError(o.path + "/velocity: expected " + std::to_string(D) + " numbers");
@@ -94,9 +104,11 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
             x.push_back(xi);
             u.push_back(v);
             const double depth = top - xi[D - 1];
-            rho.push_back(o.params.boolean("hydrostatic") ? eos.density_of(c.density * g * depth)
-                                                          : c.density);
-            kind.push_back(kFluid);
+            rho.push_back(fluid ? (o.params.boolean("hydrostatic")
+                                       ? eos.density_of(c.density * g * depth)
+                                       : c.density)
+                                : wall_density(xi[D - 1]));
+            kind.push_back(fluid ? kFluid : kWall);
             group.push_back(object);
           }
     } else {
@@ -122,7 +134,7 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
             if (inside) continue;
             x.push_back(xi);
             u.push_back(Vec<D>::Zero());
-            rho.push_back(c.density);
+            rho.push_back(wall_density(xi[D - 1]));
             kind.push_back(kWall);
             group.push_back(object);
           }

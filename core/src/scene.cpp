@@ -251,6 +251,15 @@ const Schema& wall_box_schema() {
   return s;
 }
 
+const Schema& wall_block_schema() {
+  static const Schema s = {
+      text("name", "", "name of the object, for motions and probes (default: wall_block_<index>)"),
+      required(vector("min", {}, "m", "lower corner of the solid block")),
+      required(vector("max", {}, "m", "upper corner; wall particles fill it at (i + 1/2) dp from min")),
+  };
+  return s;
+}
+
 const Schema& output_schema() {
   static const Schema s = {
       number("frame_interval", 0.02, "s", "simulated time between VTK frames; 0: no frames", 0,

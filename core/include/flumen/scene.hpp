@@ -36,6 +36,7 @@ const Schema& discretisation_schema();
 const Schema& domain_schema();
 const Schema& fluid_box_schema();
 const Schema& wall_box_schema();
+const Schema& wall_block_schema();
 const Schema& output_schema();
 const Schema& run_schema();
 
