@@ -1,4 +1,4 @@
-// Probes: surge front and the fluid force on a wall object.
+// Probes: surge front, pressure sensors and the fluid force on a wall object.
 #include <cmath>
 
 #include "flumen/error.hpp"
@@ -103,6 +103,58 @@ class WallForceProbe final : public Component<D> {
   int probe_ = -1;
 };
 
+// Pressure sensor: the Shepard interpolation of the fluid pressure at a point,
+//   p(x) = sum_f p_f W(x - x_f) V_f / sum_f W(x - x_f) V_f,  V_f = m_f/rho_f,
+// over fluid particles f (seed eq. 15 with the Shepard normalisation of eq. 37), as
+// the pressure probes of DualSPHysics. A point with sum_f W V_f < `min_kernel_sum`
+// is dry and reads 0. Scans all fluid particles (fine for sensors sampled every few
+// steps; not for thousands of points). Writes probes/<name>.csv with p (Pa) and the
+// kernel sum.
+template <int D>
+class PressureProbe final : public Component<D> {
+ public:
+  explicit PressureProbe(const Parameters& p)
+      : name_(p.string("name")), interval_(p.number("interval")), threshold_(p.number("min_kernel_sum")) {
+    const auto& x = p.vector("position");
+    for (int k = 0; k < D; ++k) point_[k] = x[k];
+  }
+  void setup(SetupContext<D>& s) override {
+    probe_ = s.add_probe_output(name_, {"p", "kernel_sum"});
+    radius_ = s.constants().support_radius;
+    h_ = s.constants().smoothing_length;
+    s.add_stage({"pressure:" + name_, Phase::observe, {"position", "pressure", "density", "mass", "kind"}, {}, {},
+                 [this](StepContext<D>& c) {
+                   if (c.time < next_ * (1 - 1e-9)) return;
+                   next_ += interval_;
+                   while (next_ <= c.time) next_ += interval_;
+                   const auto& P = c.particles;
+                   const auto x = P.position();
+                   const auto p = P.pressure();
+                   const auto rho = P.density();
+                   const auto m = P.mass();
+                   const auto kind = P.kind();
+                   double sw = 0, swp = 0;  // sequential: a fixed summation order
+                   for (std::size_t f = 0; f < P.size(); ++f) {
+                     if (kind[f] != kFluid) continue;
+                     const double r = (x[f] - point_).norm();
+                     if (r >= radius_) continue;
+                     const double wv = c.kernel.value(r, h_) * m[f] / rho[f];
+                     sw += wv;
+                     swp += wv * p[f];
+                   }
+                   const double values[2] = {sw >= threshold_ ? swp / sw : 0.0, sw};
+                   c.write_probe(probe_, values);
+                 }});
+  }
+
+ private:
+  std::string name_;
+  double interval_, threshold_;
+  Vec<D> point_;
+  double radius_ = 0, h_ = 0, next_ = 0;
+  int probe_ = -1;
+};
+
 }  // namespace
 }  // namespace flumen
 
@@ -118,6 +170,13 @@ FLUMEN_PLUGIN(flumen_probes, registry) {
         number("origin", 0, "m",
                "coordinate the front is measured from (inner face of the back wall)"),
         integer("axis", 0, "axis along which the front advances (0 = x)", 0, 2)}});
+  registry.add_component<PressureProbe>(
+      {"probe.pressure", "probe", "pressure sensor: Shepard-interpolated fluid pressure at a point",
+       "seed eqs. (15), (37); DualSPHysics MeasureTool",
+       {required(text("name", "", "probe name: writes probes/<name>.csv")),
+        required(vector("position", {}, "m", "sensor position")),
+        number("interval", 0.001, "s", "simulated time between samples", 0, 1e9),
+        number("min_kernel_sum", 0.1, "-", "below this kernel sum the point is dry and reads 0", 0, 1)}});
   registry.add_component<WallForceProbe>(
       {"probe.wall_force", "probe", "pressure force of the fluid on a wall object",
        "reaction of seed eq. (32) on wall particles; PHYSICS.md 7.1",
