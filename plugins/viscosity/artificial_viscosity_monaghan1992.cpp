@@ -10,13 +10,14 @@ namespace {
 // Du_i/Dt += -sum_j m_j Pi_ij grad_i W_ij with, for u_ij.x_ij < 0,
 // Pi_ij = (-alpha c_ij mu_ij + beta mu_ij^2) / rho_ij, mu_ij = h u_ij.x_ij/(r_ij^2 + 0.01 h^2),
 // c_ij = c0 (as DualSPHysics) and rho_ij = (rho_i + rho_j)/2 (seed eq. 33; PHYSICS.md 2.3).
+// With walls = free_slip, wall neighbours are skipped (no wall friction).
 // Also limits dt <= h / (c0 + h max|u_ij.x_ij|/(r^2 + eta^2)) (Monaghan & Kos 1999).
 // Reads position, velocity, density, mass; accumulates acceleration; writes viscous_rate.
 template <int D>
 class ArtificialViscosityMonaghan1992 final : public Component<D> {
  public:
   explicit ArtificialViscosityMonaghan1992(const Parameters& p)
-      : alpha_(p.number("alpha")), beta_(p.number("beta")) {}
+      : alpha_(p.number("alpha")), beta_(p.number("beta")), walls_(p.string("walls") == "no_slip") {}
   void setup(SetupContext<D>& s) override {
     h_ = s.constants().smoothing_length;
     c0_ = s.eos().reference_sound_speed();
@@ -53,6 +54,7 @@ class ArtificialViscosityMonaghan1992 final : public Component<D> {
       double max_rate = 0;
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
         const std::uint32_t j = nl.j[k];
+        if (!walls_ && kind[j] != kFluid) continue;
         const Vec<D> xij = x[i] - x[j];
         const double ux = (u[i] - u[j]).dot(xij);
         const double s = ux / (xij.squaredNorm() + eta2);
@@ -66,7 +68,9 @@ class ArtificialViscosityMonaghan1992 final : public Component<D> {
       rate[i] = max_rate;
     });
   }
-  double alpha_, beta_, h_ = 0, c0_ = 0;
+  double alpha_, beta_;
+  bool walls_;
+  double h_ = 0, c0_ = 0;
   ScalarField rate_;
 };
 
@@ -82,5 +86,8 @@ FLUMEN_PLUGIN(flumen_viscosity, registry) {
        "seed eq. (33); Monaghan (1992) Annu. Rev. Astron. Astrophys. 30:543",
        {number("alpha", 0.1, "-", "linear coefficient: 0.01 for waves, up to 0.1 for dam breaks", 0,
                1),
-        number("beta", 0, "-", "quadratic coefficient (0 for free-surface water)", 0, 2)}});
+        number("beta", 0, "-", "quadratic coefficient (0 for free-surface water)", 0, 2),
+        choice("walls", "no_slip", {"no_slip", "free_slip"},
+               "no_slip: also between fluid and wall particles (at the wall velocity); "
+               "free_slip: fluid pairs only")}});
 }
