@@ -68,4 +68,20 @@ inline nlohmann::json dambreak_scene() {
   return read_json(std::string(FLUMEN_SOURCE_DIR) + "/configs/dambreak2d.json");
 }
 
+// A scene file written from JSON into a temporary folder.
+struct SceneFile {
+  TempDir dir;
+  std::string path;
+  explicit SceneFile(const nlohmann::json& scene) : path(dir.file("scene.json")) {
+    write_text(path, scene.dump(2));
+  }
+};
+
+// A shipped scene with its frames switched off, as JSON to modify.
+inline nlohmann::json shipped_scene(const std::string& name) {
+  auto json = read_json(std::string(FLUMEN_SOURCE_DIR) + "/configs/" + name);
+  json["output"]["frame_interval"] = 0;
+  return json;
+}
+
 }  // namespace flumen::test

@@ -14,8 +14,9 @@ std::vector<GeometryObject> parse_geometry(const Scene& scene) {
     const std::string path = "/geometry/" + std::to_string(k);
     const auto& o = g[k];
     if (!o.is_object() || !o.contains("type") || !o.at("type").is_string())
-      throw InputError(scene_error(scene.file, path,
-                                   "expected an object with a \"type\": fluid_box, wall_box or wall_block"));
+      throw InputError(
+          scene_error(scene.file, path,
+                      "expected an object with a \"type\": fluid_box, wall_box or wall_block"));
     const std::string type = o.at("type").get<std::string>();
     const Schema* schema = nullptr;
     if (type == "fluid_box") schema = &fluid_box_schema();
@@ -27,7 +28,8 @@ std::vector<GeometryObject> parse_geometry(const Scene& scene) {
           "unknown geometry type '" + type + "'; known: fluid_box, wall_box, wall_block"));
     GeometryObject obj{type, path, "",
                        validate_parameters(*schema, o, scene.file, path, type, scene.dimension)};
-    obj.name = obj.params.string("name").empty() ? type + "_" + std::to_string(k) : obj.params.string("name");
+    obj.name = obj.params.string("name").empty() ? type + "_" + std::to_string(k)
+                                                 : obj.params.string("name");
     for (const auto& other : objects)
       if (other.name == obj.name)
         throw InputError(scene_error(scene.file, path + "/name",

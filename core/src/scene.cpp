@@ -255,7 +255,8 @@ const Schema& wall_block_schema() {
   static const Schema s = {
       text("name", "", "name of the object, for motions and probes (default: wall_block_<index>)"),
       required(vector("min", {}, "m", "lower corner of the solid block")),
-      required(vector("max", {}, "m", "upper corner; wall particles fill it at (i + 1/2) dp from min")),
+      required(
+          vector("max", {}, "m", "upper corner; wall particles fill it at (i + 1/2) dp from min")),
   };
   return s;
 }

@@ -383,31 +383,30 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
         scene_error(file, "/integrator", integ_c.name + " did not provide an integrator"));
   for (const auto& c : others) make(c);
   const bool fluid_only = wall_state_claimed_;
-  stages_.push_back(
-      {Stage<D>{"equation_of_state",
-                Phase::state,
-                {fluid_only ? "density@fluid" : "density", "kind"},
-                {fluid_only ? "pressure@fluid" : "pressure"},
-                {},
-                [this, fluid_only](StepContext<D>& c) {
-                  auto rho = c.particles.density();
-                  auto p = c.particles.pressure();
-                  const auto kind = c.particles.kind();
-                  for_each_block(rho.size(), [&](std::size_t b, std::size_t e) {
-                    if (!fluid_only) {
-                      c.eos.pressure(rho.subspan(b, e - b), p.subspan(b, e - b));
-                      return;
-                    }
-                    for (std::size_t i = b; i < e; ++i)  // runs of fluid particles
-                      if (kind[i] == kFluid) {
-                        std::size_t j = i;
-                        while (j < e && kind[j] == kFluid) ++j;
-                        c.eos.pressure(rho.subspan(i, j - i), p.subspan(i, j - i));
-                        i = j;
-                      }
-                  });
-                }},
-       eos_c.name, 0.0});
+  stages_.push_back({Stage<D>{"equation_of_state",
+                              Phase::state,
+                              {fluid_only ? "density@fluid" : "density", "kind"},
+                              {fluid_only ? "pressure@fluid" : "pressure"},
+                              {},
+                              [this, fluid_only](StepContext<D>& c) {
+                                auto rho = c.particles.density();
+                                auto p = c.particles.pressure();
+                                const auto kind = c.particles.kind();
+                                for_each_block(rho.size(), [&](std::size_t b, std::size_t e) {
+                                  if (!fluid_only) {
+                                    c.eos.pressure(rho.subspan(b, e - b), p.subspan(b, e - b));
+                                    return;
+                                  }
+                                  for (std::size_t i = b; i < e; ++i)  // runs of fluid particles
+                                    if (kind[i] == kFluid) {
+                                      std::size_t j = i;
+                                      while (j < e && kind[j] == kFluid) ++j;
+                                      c.eos.pressure(rho.subspan(i, j - i), p.subspan(i, j - i));
+                                      i = j;
+                                    }
+                                });
+                              }},
+                     eos_c.name, 0.0});
   order_stages();
 }
 
@@ -422,7 +421,8 @@ void SimulationImpl<D>::order_stages() {
       if (!particles_.has_field(f.substr(0, f.find('@'))))
         throw InputError(scene_error(scene_.file, "/components",
                                      "stage '" + s.stage.name + "' of " + s.component +
-                                         " reads field '" + f + "' that no named component provides"));
+                                         " reads field '" + f +
+                                         "' that no named component provides"));
   // "x@g" overlaps "x" and "x@g"; "x" overlaps every "x@...".
   auto overlap = [](const std::string& a, const std::string& b) {
     const auto pa = a.find('@'), pb = b.find('@');

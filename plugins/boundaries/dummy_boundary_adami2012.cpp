@@ -74,7 +74,8 @@ namespace boundaries {
 
 void register_dummy(Registry& registry) {
   registry.add_component<DummyBoundaryAdami2012>(
-      {"boundary.dummy", "boundary",
+      {"boundary.dummy",
+       "boundary",
        "fixed dummy wall particles, pressure extrapolated from the fluid with the hydrostatic term",
        "Adami, Hu & Adams (2012) J. Comput. Phys. 231:7057, eqs. 27-28; PHYSICS.md 5c",
        {boolean("clamp_negative", false, "set negative extrapolated wall pressures to zero")}});

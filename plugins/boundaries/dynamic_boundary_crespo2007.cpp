@@ -1,8 +1,8 @@
 // Dynamic boundary particles (DBC; Crespo, Gomez-Gesteira & Dalrymple 2007).
 #include <algorithm>
 
-#include "flumen/parallel.hpp"
 #include "boundaries.hpp"
+#include "flumen/parallel.hpp"
 
 namespace flumen {
 namespace {
@@ -17,14 +17,18 @@ class DynamicBoundaryCrespo2007 final : public Component<D> {
   explicit DynamicBoundaryCrespo2007(const Parameters&) {}
   void setup(SetupContext<D>& s) override {
     rho0_ = s.constants().density;
-    s.add_stage(
-        {"wall_density_clamp", Phase::state, {"kind", "density@wall"}, {"density@wall"}, {}, [this](StepContext<D>& c) {
-           auto rho = c.particles.density();
-           const auto kind = c.particles.kind();
-           for_each_particle(rho.size(), [&](std::size_t i) {
-             if (kind[i] == kWall) rho[i] = std::max(rho[i], rho0_);
-           });
-         }});
+    s.add_stage({"wall_density_clamp",
+                 Phase::state,
+                 {"kind", "density@wall"},
+                 {"density@wall"},
+                 {},
+                 [this](StepContext<D>& c) {
+                   auto rho = c.particles.density();
+                   const auto kind = c.particles.kind();
+                   for_each_particle(rho.size(), [&](std::size_t i) {
+                     if (kind[i] == kWall) rho[i] = std::max(rho[i], rho0_);
+                   });
+                 }});
     s.add_stage({"wall_continuity",
                  Phase::rates,
                  {"position", "velocity", "mass", "kind"},
@@ -62,7 +66,8 @@ namespace flumen::boundaries {
 
 void register_dynamic(Registry& registry) {
   registry.add_component<DynamicBoundaryCrespo2007>(
-      {"boundary.dynamic", "boundary",
+      {"boundary.dynamic",
+       "boundary",
        "dynamic boundary particles: walls evolve density by continuity and the EOS",
        "Crespo, Gomez-Gesteira & Dalrymple (2007) CMC 5(3):173; PHYSICS.md 5c",
        {}});

@@ -26,8 +26,12 @@ class DensityDiffusion final : public Component<D> {
     c0_ = s.eos().reference_sound_speed();
     rho0_ = c.density;
     g_up_ = -c.gravity[D - 1];
-    s.add_stage({"density_diffusion", Phase::rates, {"position", "density", "mass", "kind"}, {},
-                 {"density_rate@fluid"}, [this](StepContext<D>& c) { run(c); }});
+    s.add_stage({"density_diffusion",
+                 Phase::rates,
+                 {"position", "density", "mass", "kind"},
+                 {},
+                 {"density_rate@fluid"},
+                 [this](StepContext<D>& c) { run(c); }});
   }
 
  private:
@@ -66,7 +70,9 @@ class DensityDiffusion final : public Component<D> {
 FLUMEN_PLUGIN(flumen_diffusion, registry) {
   using namespace flumen;
   registry.add_component<DensityDiffusion>(
-      {"diffusion.density", "diffusion", "delta-SPH density diffusion between fluid particles",
+      {"diffusion.density",
+       "diffusion",
+       "delta-SPH density diffusion between fluid particles",
        "Molteni & Colagrossi (2009) CPC 180:861; Fourtakas et al. (2019) Comput. Fluids "
        "190:346; PHYSICS.md 2.6",
        {number("delta", 0.1, "-", "diffusion coefficient delta", 0, 1),

@@ -61,7 +61,8 @@ class PrescribedMotion final : public Component<D> {
     for (std::size_t i = 0; i < P.size(); ++i) {
       if (P.group()[i] != group_) continue;
       if (P.kind()[i] != kWall)
-        throw InputError("/object: '" + object_ + "' is not a wall object; only walls follow a motion");
+        throw InputError("/object: '" + object_ +
+                         "' is not a wall object; only walls follow a motion");
       ref[i] = x[i];
       ++count;
     }
@@ -140,7 +141,8 @@ class PrescribedMotion final : public Component<D> {
 FLUMEN_PLUGIN(flumen_motions, registry) {
   using namespace flumen;
   registry.add_component<PrescribedMotion>(
-      {"motion.prescribed", "motion",
+      {"motion.prescribed",
+       "motion",
        "prescribed rigid motion of a wall object (linear or sinusoidal translation, rotation)",
        "PHYSICS.md 6 (piston X(t) = (S0/2) r(t) sin(wt) with a cosine ramp)",
        {required(text("object", "", "name of the wall object (geometry /name) to move")),

@@ -8,6 +8,17 @@
 namespace flumen {
 namespace {
 
+// Decides when a probe samples: at t = 0 and then every `interval` of simulated time.
+struct SampleClock {
+  double interval = 0, next = 0;
+  bool due(double t) {
+    if (t < next * (1 - 1e-9)) return false;
+    next += interval;
+    while (next <= t) next += interval;
+    return true;
+  }
+};
+
 // x_front = max over fluid particles of (x_i[axis] - origin) + dp/2: the particle centre
 // plus half a spacing, i.e. the edge of its volume (as the dam-break literature measures
 // the toe). Sampled every `interval` seconds of simulated time into probes/<name>.csv.
@@ -27,9 +38,7 @@ class FrontProbe final : public Component<D> {
     probe_ = s.add_probe_output(name_, {"x_front"});
     s.add_stage(
         {"front:" + name_, Phase::observe, {"position", "kind"}, {}, {}, [this](StepContext<D>& c) {
-           if (c.time < next_ * (1 - 1e-9)) return;
-           next_ += interval_;
-           while (next_ <= c.time) next_ += interval_;
+           if (!clock_.due(c.time)) return;
            const auto x = c.particles.position();
            const auto kind = c.particles.kind();
            const double front = reduce_max(x.size(), -INFINITY, [&](std::size_t i) {
@@ -44,12 +53,14 @@ class FrontProbe final : public Component<D> {
   std::string name_;
   double interval_, origin_;
   int axis_;
-  double half_dp_ = 0, next_ = 0;
+  double half_dp_ = 0;
+  SampleClock clock_{interval_};
   int probe_ = -1;
 };
 
 // Pressure force of the fluid on a wall object (particle walls: dynamic or dummy):
-//   F = sum_{k in object} m_k a_k,  a_k = -sum_{f fluid} m_f (p_k/rho_k^2 + p_f/rho_f^2) grad_k W_kf,
+//   F = sum_{k in object} m_k a_k,  a_k = -sum_{f fluid} m_f (p_k/rho_k^2 + p_f/rho_f^2) grad_k
+//   W_kf,
 // the reaction of the pressure term the fluid feels (pairwise antisymmetry; DualSPHysics
 // FtPartsSumAce, PHYSICS.md 7.1), with the neighbour list of the last rate evaluation.
 // Writes probes/<name>.csv with fx, fy (, fz) in N (N per metre of span in 2D).
@@ -63,12 +74,13 @@ class WallForceProbe final : public Component<D> {
     std::vector<std::string> columns = {"fx", "fy", "fz"};
     columns.resize(D);
     probe_ = s.add_probe_output(name_.empty() ? "force_" + object_ : name_, columns);
-    s.add_stage({"wall_force:" + object_, Phase::observe,
-                 {"position", "pressure", "density", "mass", "kind", "group"}, {}, {},
+    s.add_stage({"wall_force:" + object_,
+                 Phase::observe,
+                 {"position", "pressure", "density", "mass", "kind", "group"},
+                 {},
+                 {},
                  [this](StepContext<D>& c) {
-                   if (c.time < next_ * (1 - 1e-9)) return;
-                   next_ += interval_;
-                   while (next_ <= c.time) next_ += interval_;
+                   if (!clock_.due(c.time)) return;
                    const Vec<D> f = force(c);
                    c.write_probe(probe_, std::span<const double>(f.data(), D));
                  }});
@@ -99,7 +111,7 @@ class WallForceProbe final : public Component<D> {
   std::string name_, object_;
   double interval_;
   std::uint32_t group_ = 0;
-  double next_ = 0;
+  SampleClock clock_{interval_};
   int probe_ = -1;
 };
 
@@ -114,7 +126,9 @@ template <int D>
 class PressureProbe final : public Component<D> {
  public:
   explicit PressureProbe(const Parameters& p)
-      : name_(p.string("name")), interval_(p.number("interval")), threshold_(p.number("min_kernel_sum")) {
+      : name_(p.string("name")),
+        interval_(p.number("interval")),
+        threshold_(p.number("min_kernel_sum")) {
     const auto& x = p.vector("position");
     for (int k = 0; k < D; ++k) point_[k] = x[k];
   }
@@ -122,11 +136,13 @@ class PressureProbe final : public Component<D> {
     probe_ = s.add_probe_output(name_, {"p", "kernel_sum"});
     radius_ = s.constants().support_radius;
     h_ = s.constants().smoothing_length;
-    s.add_stage({"pressure:" + name_, Phase::observe, {"position", "pressure", "density", "mass", "kind"}, {}, {},
+    s.add_stage({"pressure:" + name_,
+                 Phase::observe,
+                 {"position", "pressure", "density", "mass", "kind"},
+                 {},
+                 {},
                  [this](StepContext<D>& c) {
-                   if (c.time < next_ * (1 - 1e-9)) return;
-                   next_ += interval_;
-                   while (next_ <= c.time) next_ += interval_;
+                   if (!clock_.due(c.time)) return;
                    const auto& P = c.particles;
                    const auto x = P.position();
                    const auto p = P.pressure();
@@ -151,7 +167,8 @@ class PressureProbe final : public Component<D> {
   std::string name_;
   double interval_, threshold_;
   Vec<D> point_;
-  double radius_ = 0, h_ = 0, next_ = 0;
+  double radius_ = 0, h_ = 0;
+  SampleClock clock_{interval_};
   int probe_ = -1;
 };
 
@@ -171,14 +188,19 @@ FLUMEN_PLUGIN(flumen_probes, registry) {
                "coordinate the front is measured from (inner face of the back wall)"),
         integer("axis", 0, "axis along which the front advances (0 = x)", 0, 2)}});
   registry.add_component<PressureProbe>(
-      {"probe.pressure", "probe", "pressure sensor: Shepard-interpolated fluid pressure at a point",
+      {"probe.pressure",
+       "probe",
+       "pressure sensor: Shepard-interpolated fluid pressure at a point",
        "seed eqs. (15), (37); DualSPHysics MeasureTool",
        {required(text("name", "", "probe name: writes probes/<name>.csv")),
         required(vector("position", {}, "m", "sensor position")),
         number("interval", 0.001, "s", "simulated time between samples", 0, 1e9),
-        number("min_kernel_sum", 0.1, "-", "below this kernel sum the point is dry and reads 0", 0, 1)}});
+        number("min_kernel_sum", 0.1, "-", "below this kernel sum the point is dry and reads 0", 0,
+               1)}});
   registry.add_component<WallForceProbe>(
-      {"probe.wall_force", "probe", "pressure force of the fluid on a wall object",
+      {"probe.wall_force",
+       "probe",
+       "pressure force of the fluid on a wall object",
        "reaction of seed eq. (32) on wall particles; PHYSICS.md 7.1",
        {required(text("object", "", "name of the wall object (geometry /name)")),
         text("name", "", "probe name: writes probes/<name>.csv (default: force_<object>)"),

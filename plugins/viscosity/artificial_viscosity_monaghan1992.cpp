@@ -17,7 +17,9 @@ template <int D>
 class ArtificialViscosityMonaghan1992 final : public Component<D> {
  public:
   explicit ArtificialViscosityMonaghan1992(const Parameters& p)
-      : alpha_(p.number("alpha")), beta_(p.number("beta")), walls_(p.string("walls") == "no_slip") {}
+      : alpha_(p.number("alpha")),
+        beta_(p.number("beta")),
+        walls_(p.string("walls") == "no_slip") {}
   void setup(SetupContext<D>& s) override {
     h_ = s.constants().smoothing_length;
     c0_ = s.eos().reference_sound_speed();

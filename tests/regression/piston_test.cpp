@@ -22,19 +22,17 @@ class Piston2D : public ::testing::TestWithParam<PistonCase> {};
 //   F = rho0 g H^2 / 2 + rho0 c0 U H.
 TEST_P(Piston2D, PressureRiseIsRhoC0U) {
   const auto& c = GetParam();
-  auto json = test::read_json(FLUMEN_SOURCE_DIR "/configs/piston2d.json");
+  auto json = test::shipped_scene("piston2d.json");
   json["components"][4]["type"] = c.wall_method;
-  json["output"]["frame_interval"] = 0;
-  test::TempDir dir;
-  test::write_text(dir.file("scene.json"), json.dump());
+  const test::SceneFile scene(json);
   PluginCatalog catalog({FLUMEN_PLUGIN_BUILD_DIR});
-  auto sim = Simulation::create(load_scene(dir.file("scene.json")), catalog);
+  auto sim = Simulation::create(load_scene(scene.path), catalog);
   const double c0 = sim->plan().sound_speed;
   RunOptions o;
-  o.out_dir = dir.file("out");
+  o.out_dir = scene.dir.file("out");
   o.progress = false;
   sim->run(o);
-  std::ifstream in(dir.file("out/probes/piston_force.csv"));
+  std::ifstream in(scene.dir.file("out/probes/piston_force.csv"));
   std::string line;
   std::getline(in, line);
   std::vector<std::pair<double, double>> f;  // t, force on the piston along +x

@@ -11,9 +11,9 @@ namespace {
 
 struct StillWaterCase {
   const char* wall_method;
-  double max_pressure_l2;      // relative L2 of p against rho g (H - z)
-  double max_speed_fraction;   // of sqrt(g H)
-  double min_wall_distance;    // in dp, from the inner wall faces
+  double max_pressure_l2;     // relative L2 of p against rho g (H - z)
+  double max_speed_fraction;  // of sqrt(g H)
+  double min_wall_distance;   // in dp, from the inner wall faces
 };
 
 class StillWater2D : public ::testing::TestWithParam<StillWaterCase> {};
@@ -21,13 +21,11 @@ class StillWater2D : public ::testing::TestWithParam<StillWaterCase> {};
 TEST_P(StillWater2D, HydrostaticAtRestAfterTwoSeconds) {
   const auto& c = GetParam();
   // Given the shipped tank (H = 0.5 m, dp = H/25) with the wall method under test,
-  auto json = test::read_json(FLUMEN_SOURCE_DIR "/configs/still_water2d.json");
+  auto json = test::shipped_scene("still_water2d.json");
   json["components"][4]["type"] = c.wall_method;
-  json["output"]["frame_interval"] = 0;
-  test::TempDir dir;
-  test::write_text(dir.file("scene.json"), json.dump());
+  const test::SceneFile scene(json);
   PluginCatalog catalog({FLUMEN_PLUGIN_BUILD_DIR});
-  auto sim = Simulation::create(load_scene(dir.file("scene.json")), catalog);
+  auto sim = Simulation::create(load_scene(scene.path), catalog);
   // When it runs for 2 s of physical time,
   RunOptions o;
   o.write_output = false;
@@ -49,8 +47,10 @@ TEST_P(StillWater2D, HydrostaticAtRestAfterTwoSeconds) {
     ++n;
   }
   const double l2 = std::sqrt(err2 / ref2), speed = umax / std::sqrt(g * H);
-  std::printf("%s: pressure L2 = %.4f, max speed = %.5f sqrt(gH), min wall distance = %.3f dp (%zu fluid)\n",
-              c.wall_method, l2, speed, dmin / dp, n);
+  std::printf(
+      "%s: pressure L2 = %.4f, max speed = %.5f sqrt(gH), min wall distance = %.3f dp (%zu "
+      "fluid)\n",
+      c.wall_method, l2, speed, dmin / dp, n);
   EXPECT_EQ(n, 1250u);
   EXPECT_LE(l2, c.max_pressure_l2);
   EXPECT_LT(speed, c.max_speed_fraction);

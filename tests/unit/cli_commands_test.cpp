@@ -118,3 +118,27 @@ TEST(CliCommands, ComponentDocsMatchTheSchemas) {
 
 }  // namespace
 }  // namespace flumen
+
+namespace flumen {
+namespace {
+
+TEST(CliCommands, EveryShippedSceneRunsAsSmokeTest) {
+  // Every scene in configs/ validates and runs a few steps without a guard failure.
+  std::size_t scenes = 0;
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(FLUMEN_SOURCE_DIR) + "/configs")) {
+    if (e.path().extension() != ".json") continue;
+    test::TempDir out;
+    const auto r =
+        test::run_flumen("run " + e.path().string() + " --out " + out.path().string() +
+                         " --set run.max_steps=5 --set output.frame_interval=0 --log-level warn");
+    EXPECT_EQ(r.exit_code, 0) << e.path() << "\n" << r.output;
+    const auto s = test::read_json(out.file("summary.json"));
+    EXPECT_EQ(s["steps"], 5) << e.path();
+    ++scenes;
+  }
+  EXPECT_GE(scenes, 5u);
+}
+
+}  // namespace
+}  // namespace flumen

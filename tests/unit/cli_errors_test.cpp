@@ -8,13 +8,7 @@ namespace {
 
 using test::run_flumen;
 
-struct BadScene {
-  test::TempDir dir;
-  std::string path;
-  explicit BadScene(const nlohmann::json& scene) : path(dir.file("scene.json")) {
-    test::write_text(path, scene.dump(2));
-  }
-};
+using BadScene = test::SceneFile;
 
 void expect_error(const test::CommandResult& r, const std::string& fragment) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
