@@ -59,8 +59,8 @@ class FrontProbe final : public Component<D> {
 };
 
 // Pressure force of the fluid on a wall object (particle walls: dynamic or dummy):
-//   F = sum_{k in object} m_k a_k,  a_k = -sum_{f fluid} m_f (p_k/rho_k^2 + p_f/rho_f^2) grad_k
-//   W_kf,
+//   F = sum_{k in object} m_k a_k,
+//   a_k = -sum_{f fluid} m_f (p_k/rho_k^2 + p_f/rho_f^2) grad_k W_kf,
 // the reaction of the pressure term the fluid feels (pairwise antisymmetry; DualSPHysics
 // FtPartsSumAce, PHYSICS.md 7.1), with the neighbour list of the last rate evaluation.
 // Writes probes/<name>.csv with fx, fy (, fz) in N (N per metre of span in 2D).
