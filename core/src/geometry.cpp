@@ -1,61 +1,136 @@
-// Lattice generation of fluid blocks and tanks.
+// Particle generation from geometry objects: lattice fill of fluid, layered walls.
 #include "geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <sstream>
 
+#include "flumen/cell_linked_list.hpp"
 #include "flumen/error.hpp"
 
 namespace flumen {
+namespace {
+
+struct TypeInfo {
+  const char* type;
+  const Schema& (*schema)();
+  bool fluid;
+  int dimension;  // 0: any
+};
+
+const TypeInfo kTypes[] = {
+    {"fluid_box", fluid_box_schema, true, 0},       {"fluid_polygon", fluid_polygon_schema, true, 2},
+    {"fluid_mesh", fluid_mesh_schema, true, 3},     {"wall_box", wall_box_schema, false, 0},
+    {"wall_block", wall_block_schema, false, 0},    {"wall_polyline", wall_polyline_schema, false, 2},
+    {"wall_mesh", wall_mesh_schema, false, 3},
+};
+
+std::string known_types() {
+  std::string s;
+  for (const auto& t : kTypes) s += (s.empty() ? "" : ", ") + std::string(t.type);
+  return s;
+}
+
+// Bounding box of the object, from min/max, points or the mesh.
+void bounding_box(GeometryObject& o, int dim, const std::string& file) {
+  if (o.params.has("min")) {
+    o.lo = o.params.vector("min");
+    o.hi = o.params.vector("max");
+    for (int d = 0; d < dim; ++d)
+      if (!(o.hi[d] > o.lo[d]))
+        throw InputError(scene_error(file, o.path + "/max",
+                                     "max must exceed min along every axis (axis " + std::to_string(d) + ")"));
+    return;
+  }
+  o.lo.assign(dim, INFINITY);
+  o.hi.assign(dim, -INFINITY);
+  if (o.params.has("points")) {
+    const auto& xy = o.params.vector("points");
+    if (xy.size() % 2 != 0 || xy.size() < (o.fluid ? 6u : 4u))
+      throw InputError(scene_error(file, o.path + "/points",
+                                   "expected x0, y0, x1, y1, ... with at least " +
+                                       std::string(o.fluid ? "3" : "2") + " points"));
+    for (std::size_t k = 0; k < xy.size(); ++k) {
+      o.lo[k % 2] = std::min(o.lo[k % 2], xy[k]);
+      o.hi[k % 2] = std::max(o.hi[k % 2], xy[k]);
+    }
+    for (std::size_t k = 0; k + 3 < xy.size() + 2 && k + 2 < xy.size(); k += 2)
+      if (xy[k] == xy[k + 2] && xy[k + 1] == xy[k + 3])
+        throw InputError(scene_error(file, o.path + "/points",
+                                     "points " + std::to_string(k / 2) + " and " + std::to_string(k / 2 + 1) +
+                                         " coincide (a zero-length segment)"));
+    return;
+  }
+  for (const auto& t : o.mesh)
+    for (const auto* v : {&t.a, &t.b, &t.c})
+      for (int d = 0; d < 3; ++d) o.lo[d] = std::min(o.lo[d], (*v)[d]), o.hi[d] = std::max(o.hi[d], (*v)[d]);
+}
+
+}  // namespace
 
 std::vector<GeometryObject> parse_geometry(const Scene& scene) {
   std::vector<GeometryObject> objects;
   const auto& g = scene.root.at("geometry");
+  const auto scene_dir = std::filesystem::path(scene.file).parent_path();
   for (std::size_t k = 0; k < g.size(); ++k) {
     const std::string path = "/geometry/" + std::to_string(k);
     const auto& o = g[k];
     if (!o.is_object() || !o.contains("type") || !o.at("type").is_string())
-      throw InputError(
-          scene_error(scene.file, path,
-                      "expected an object with a \"type\": fluid_box, wall_box or wall_block"));
+      throw InputError(scene_error(scene.file, path, "expected an object with a \"type\": " + known_types()));
     const std::string type = o.at("type").get<std::string>();
-    const Schema* schema = nullptr;
-    if (type == "fluid_box") schema = &fluid_box_schema();
-    if (type == "wall_box") schema = &wall_box_schema();
-    if (type == "wall_block") schema = &wall_block_schema();
-    if (!schema)
-      throw InputError(scene_error(
-          scene.file, path + "/type",
-          "unknown geometry type '" + type + "'; known: fluid_box, wall_box, wall_block"));
-    GeometryObject obj{type, path, "",
-                       validate_parameters(*schema, o, scene.file, path, type, scene.dimension)};
-    obj.name = obj.params.string("name").empty() ? type + "_" + std::to_string(k)
-                                                 : obj.params.string("name");
+    const TypeInfo* info = nullptr;
+    for (const auto& t : kTypes)
+      if (type == t.type) info = &t;
+    if (!info)
+      throw InputError(scene_error(scene.file, path + "/type",
+                                   "unknown geometry type '" + type + "'; known: " + known_types()));
+    if (info->dimension != 0 && info->dimension != scene.dimension)
+      throw InputError(scene_error(scene.file, path + "/type",
+                                   "'" + type + "' is for " + std::to_string(info->dimension) + "D scenes"));
+    GeometryObject obj;
+    obj.type = type;
+    obj.path = path;
+    obj.params = validate_parameters(info->schema(), o, scene.file, path, type, scene.dimension);
+    obj.fluid = info->fluid;
+    obj.name = obj.params.string("name").empty() ? type + "_" + std::to_string(k) : obj.params.string("name");
     for (const auto& other : objects)
       if (other.name == obj.name)
         throw InputError(scene_error(scene.file, path + "/name",
                                      "'" + obj.name + "' is already the name of " + other.path));
-    const auto& lo = obj.params.vector("min");
-    const auto& hi = obj.params.vector("max");
-    for (int d = 0; d < scene.dimension; ++d)
-      if (!(hi[d] > lo[d]))
-        throw InputError(
-            scene_error(scene.file, path + "/max",
-                        "max must exceed min along every axis (axis " + std::to_string(d) + ")"));
+    if (obj.params.has("file")) {
+      const auto file = (scene_dir / obj.params.string("file")).string();
+      try {
+        obj.mesh = read_stl(file, obj.params.number("scale"));
+      } catch (const InputError& e) {
+        throw InputError(scene_error(scene.file, path + "/file", std::string(e.what()) + " (" + obj.name + ")"));
+      }
+      if (obj.fluid) {
+        const auto open = open_edge_count(obj.mesh);
+        if (open > 0)
+          throw InputError(scene_error(scene.file, path + "/file",
+                                       file + " is not closed (" + std::to_string(open) +
+                                           " edges not shared by exactly two triangles): fluid '" +
+                                           obj.name + "' needs a closed surface"));
+      }
+    }
+    bounding_box(obj, scene.dimension, scene.file);
     objects.push_back(std::move(obj));
   }
   bool any_fluid = false;
-  for (const auto& o : objects) any_fluid |= o.type == "fluid_box";
+  for (const auto& o : objects) any_fluid |= o.fluid;
   if (!any_fluid)
-    throw InputError(scene_error(scene.file, "/geometry", "the scene has no fluid_box"));
+    throw InputError(scene_error(scene.file, "/geometry",
+                                 "the scene has no fluid object (fluid_box, fluid_polygon or fluid_mesh)"));
   return objects;
 }
 
 double fluid_height(const std::vector<GeometryObject>& objects, int dimension) {
   double lo = INFINITY, hi = -INFINITY;
   for (const auto& o : objects) {
-    if (o.type != "fluid_box") continue;
-    lo = std::min(lo, o.params.vector("min")[dimension - 1]);
-    hi = std::max(hi, o.params.vector("max")[dimension - 1]);
+    if (!o.fluid) continue;
+    lo = std::min(lo, o.lo[dimension - 1]);
+    hi = std::max(hi, o.hi[dimension - 1]);
   }
   return hi - lo;
 }
@@ -74,48 +149,54 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
   // fluid surface), so that walls whose density evolves start in equilibrium.
   double surface = -INFINITY;
   for (const auto& o : objects)
-    if (o.type == "fluid_box") surface = std::max(surface, o.params.vector("max")[D - 1]);
+    if (o.fluid) surface = std::max(surface, o.hi[D - 1]);
   auto wall_density = [&](double z) {
     return z < surface ? eos.density_of(c.density * g * (surface - z)) : c.density;
+  };
+  auto add = [&](const Vec<D>& xi, const Vec<D>& ui, double r, std::uint8_t k, std::uint32_t obj) {
+    x.push_back(xi);
+    u.push_back(ui);
+    rho.push_back(r);
+    kind.push_back(k);
+    group.push_back(obj);
   };
   for (std::uint32_t object = 0; object < objects.size(); ++object) {
     const auto& o = objects[object];
     Vec<D> lo, hi;
-    for (int d = 0; d < D; ++d)
-      lo[d] = o.params.vector("min")[d], hi[d] = o.params.vector("max")[d];
-    if (o.type == "fluid_box" || o.type == "wall_block") {
-      const bool fluid = o.type == "fluid_box";
+    for (int d = 0; d < D; ++d) lo[d] = o.lo[d], hi[d] = o.hi[d];
+    const long layers = o.params.has("layers") && o.params.integer("layers") > 0 ? o.params.integer("layers")
+                                                                                  : default_layers;
+    if (o.fluid || o.type == "wall_block") {
+      // Lattice over the bounding box, kept where inside the object.
       std::array<long, 3> n{1, 1, 1};
       for (int d = 0; d < D; ++d) n[d] = std::lround((hi[d] - lo[d]) / dp);
-      if (n[0] * n[1] * n[2] <= 0)
-        throw InputError(o.path + ": fluid box is smaller than one spacing");
+      if (n[0] * n[1] * n[2] <= 0) throw InputError(o.path + ": object '" + o.name + "' is smaller than one spacing");
       Vec<D> v = Vec<D>::Zero();
-      const auto& vel = fluid ? o.params.vector("velocity") : std::vector<double>{};
+      const auto& vel = o.fluid ? o.params.vector("velocity") : std::vector<double>{};
       if (!vel.empty()) {
         if (static_cast<int>(vel.size()) != D)
           throw InputError(o.path + "/velocity: expected " + std::to_string(D) + " numbers");
         for (int d = 0; d < D; ++d) v[d] = vel[d];
       }
-      const double top = hi[D - 1];
+      const bool hydrostatic = o.fluid && o.params.boolean("hydrostatic");
+      const std::size_t before = x.size();
       for (long kz = 0; kz < n[2]; ++kz)
         for (long ky = 0; ky < n[1]; ++ky)
           for (long kx = 0; kx < n[0]; ++kx) {
             const std::array<long, 3> idx{kx, ky, kz};
             Vec<D> xi;
             for (int d = 0; d < D; ++d) xi[d] = lo[d] + (idx[d] + 0.5) * dp;
-            x.push_back(xi);
-            u.push_back(v);
-            const double depth = top - xi[D - 1];
-            rho.push_back(fluid ? (o.params.boolean("hydrostatic")
-                                       ? eos.density_of(c.density * g * depth)
-                                       : c.density)
-                                : wall_density(xi[D - 1]));
-            kind.push_back(fluid ? kFluid : kWall);
-            group.push_back(object);
+            if (o.type == "fluid_polygon" && !inside_polygon(o.params.vector("points"), xi[0], xi[1])) continue;
+            if (o.type == "fluid_mesh" && !inside_mesh(o.mesh, Eigen::Vector3d(xi[0], xi[1], xi[D - 1]))) continue;
+            if (!o.fluid) {
+              add(xi, Vec<D>::Zero(), wall_density(xi[D - 1]), kWall, object);
+            } else {
+              const double depth = hi[D - 1] - xi[D - 1];
+              add(xi, v, hydrostatic ? eos.density_of(c.density * g * depth) : c.density, kFluid, object);
+            }
           }
-    } else {
-      const long layers =
-          o.params.integer("layers") > 0 ? o.params.integer("layers") : default_layers;
+      if (x.size() == before) throw InputError(o.path + ": object '" + o.name + "' contains no lattice point");
+    } else if (o.type == "wall_box") {
       const bool open_top = o.params.boolean("open_top");
       std::array<long, 3> n0{0, 0, 0}, n1{1, 1, 1};
       for (int d = 0; d < D; ++d) {
@@ -133,13 +214,98 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
               xi[d] = lo[d] + (idx[d] + 0.5) * dp;
               inside = inside && xi[d] > lo[d] && xi[d] < hi[d];
             }
-            if (inside) continue;
-            x.push_back(xi);
-            u.push_back(Vec<D>::Zero());
-            rho.push_back(wall_density(xi[D - 1]));
-            kind.push_back(kWall);
-            group.push_back(object);
+            if (!inside) add(xi, Vec<D>::Zero(), wall_density(xi[D - 1]), kWall, object);
           }
+    } else if (o.type == "wall_polyline") {
+      // Wall particles on the world lattice (i + 1/2) dp: the points within layers x dp
+      // of the polyline on its wall side. The side of a point is that of the nearest
+      // segment's normal, or at a joint that of the bisector of the two normals, so
+      // corners are filled; points nearest to an open end are left out.
+      const auto& xy = o.params.vector("points");
+      const std::size_t np = xy.size() / 2;
+      const bool closed = o.params.boolean("closed");
+      const std::size_t segments = closed ? np : np - 1;
+      const double side = o.params.string("fluid_side") == "left" ? 1.0 : -1.0;
+      std::vector<Eigen::Vector2d> a(segments), b(segments), normal(segments);
+      for (std::size_t s = 0; s < segments; ++s) {
+        const std::size_t e = (s + 1) % np;
+        a[s] = Eigen::Vector2d(xy[2 * s], xy[2 * s + 1]);
+        b[s] = Eigen::Vector2d(xy[2 * e], xy[2 * e + 1]);
+        const Eigen::Vector2d t = (b[s] - a[s]).normalized();
+        normal[s] = side * Eigen::Vector2d(-t[1], t[0]);  // into the fluid
+      }
+      const double reach = layers * dp;
+      const long i0 = std::lround(std::floor((lo[0] - reach) / dp)), i1 = std::lround(std::ceil((hi[0] + reach) / dp));
+      const long j0 = std::lround(std::floor((lo[1] - reach) / dp)), j1 = std::lround(std::ceil((hi[1] + reach) / dp));
+      for (long j = j0; j <= j1; ++j)
+        for (long i = i0; i <= i1; ++i) {
+          const Eigen::Vector2d q((i + 0.5) * dp, (j + 0.5) * dp);
+          double best = INFINITY, t_best = 0;
+          std::size_t s_best = 0;
+          for (std::size_t s = 0; s < segments; ++s) {
+            const Eigen::Vector2d ab = b[s] - a[s];
+            const double t = std::clamp((q - a[s]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+            const double d = (q - (a[s] + t * ab)).norm();
+            if (d < best - 1e-12 * dp) best = d, t_best = t, s_best = s;
+          }
+          if (best > reach || best < 1e-9 * dp) continue;
+          Eigen::Vector2d n = normal[s_best];
+          if (t_best <= 0 || t_best >= 1) {  // nearest point is a vertex
+            const bool start = t_best <= 0;
+            if (!closed && ((start && s_best == 0) || (!start && s_best == segments - 1))) continue;
+            const std::size_t other = start ? (s_best + segments - 1) % segments : (s_best + 1) % segments;
+            n = normal[s_best] + normal[other];
+          }
+          const Eigen::Vector2d foot = a[s_best] + t_best * (b[s_best] - a[s_best]);
+          if ((q - foot).dot(n) >= 0) continue;  // fluid side
+          Vec<D> xi = Vec<D>::Zero();
+          xi[0] = q[0], xi[1] = q[1];
+          add(xi, Vec<D>::Zero(), wall_density(xi[D - 1]), kWall, object);
+        }
+    } else if (o.type == "wall_mesh") {
+      // Each triangle is split into n^2 similar triangles, n = ceil(longest edge / dp);
+      // one particle at each small triangle's centroid, in layers behind the face.
+      const double side = o.params.string("fluid_side") == "inside" ? -1.0 : 1.0;
+      for (const auto& tri : o.mesh) {
+        const Eigen::Vector3d normal = side * tri.normal();  // points into the fluid
+        const double edge = std::max({(tri.b - tri.a).norm(), (tri.c - tri.b).norm(), (tri.a - tri.c).norm()});
+        const long n = std::max(1L, static_cast<long>(std::ceil(edge / dp - 1e-9)));
+        const Eigen::Vector3d e1 = (tri.b - tri.a) / n, e2 = (tri.c - tri.a) / n;
+        for (long i = 0; i < n; ++i)
+          for (long j = 0; i + j < n; ++j)
+            for (int up = 0; up < (i + j + 1 < n ? 2 : 1); ++up) {
+              // Upright small triangle (i, j) and, where it exists, the inverted one.
+              const Eigen::Vector3d centre =
+                  tri.a + e1 * (i + (up ? 2.0 : 1.0) / 3.0) + e2 * (j + (up ? 2.0 : 1.0) / 3.0);
+              for (long k = 0; k < layers; ++k) {
+                const Eigen::Vector3d q = centre - (k + 0.5) * dp * normal;
+                Vec<D> xi;
+                for (int d = 0; d < D; ++d) xi[d] = q[d];
+                add(xi, Vec<D>::Zero(), wall_density(xi[D - 1]), kWall, object);
+              }
+            }
+      }
+    }
+  }
+  // Fluid overlapping a wall: a fluid particle within dp/2 of a wall particle.
+  {
+    Vec<D> lo = x[0], hi = x[0];
+    for (const auto& xi : x) lo = lo.cwiseMin(xi), hi = hi.cwiseMax(xi);
+    CellLinkedList<D> cells;
+    cells.configure(lo, hi + Vec<D>::Constant(dp), dp);
+    cells.build(x);
+    const double r2 = 0.25 * dp * dp * (1 - 1e-9);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (kind[i] != kFluid) continue;
+      cells.for_each_candidate(x[i], [&](std::uint32_t j) {
+        if (kind[j] != kWall || (x[i] - x[j]).squaredNorm() >= r2) return;
+        std::ostringstream os;
+        os << objects[group[i]].path << ": fluid '" << objects[group[i]].name << "' overlaps wall '"
+           << objects[group[j]].name << "' (" << objects[group[j]].path << "): particles closer than dp/2 near (";
+        for (int d = 0; d < D; ++d) os << (d ? ", " : "") << x[i][d];
+        os << ")";
+        throw InputError(os.str());
+      });
     }
   }
   p.resize(x.size());

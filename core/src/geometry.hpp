@@ -1,4 +1,4 @@
-// Particles from the scene's geometry list: fluid blocks and wall boxes on a lattice.
+// Particles from the scene's geometry list: boxes, 2D polygons and polylines, STL meshes.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -8,25 +8,32 @@
 #include "flumen/equation_of_state.hpp"
 #include "flumen/particle_store.hpp"
 #include "flumen/scene.hpp"
+#include "stl_mesh.hpp"
 
 namespace flumen {
 
 struct GeometryObject {
-  std::string type;  // fluid_box | wall_box
+  std::string type;  // fluid_box, fluid_polygon, fluid_mesh, wall_box, wall_block, wall_polyline, wall_mesh
   std::string path;  // JSON pointer in the scene, for messages
   std::string name;  // unique; particles of object k carry group k
   Parameters params;
+  bool fluid = false;
+  std::vector<double> lo, hi;   // bounding box
+  std::vector<Triangle> mesh;   // for *_mesh objects
 };
 
-// Validates /geometry (each object against its schema); no particles yet.
+// Validates /geometry (each object against its schema, meshes read and checked:
+// degenerate triangles, a fluid mesh that is not closed); no particles yet.
 std::vector<GeometryObject> parse_geometry(const Scene& scene);
 
-// Largest water depth (top minus bottom of the fluid blocks, along the up axis).
+// Largest water depth (top minus bottom of the fluid objects, along the up axis).
 double fluid_height(const std::vector<GeometryObject>& objects, int dimension);
 
-// Creates the particles: fluid at (i + 1/2) dp from each block's lower corner, with
-// hydrostatic density rho(z) = EOS^-1(rho0 |g| (H - z)) when asked; walls as
-// `layers` lattice layers outside the inner box. Mass rho0 dp^d for all.
+// Creates the particles: fluid on the lattice (i + 1/2) dp of each object's bounding
+// box, kept where inside the object, with hydrostatic density rho(z) = EOS^-1(rho0 |g|
+// (top - z)) when asked; walls in `layers` layers at (k + 1/2) dp behind their fluid-side
+// face. Mass rho0 dp^d for all. Throws when a fluid particle lies within dp/2 of a wall
+// particle (fluid overlapping a wall), naming both objects.
 template <int D>
 void build_particles(const std::vector<GeometryObject>& objects, const SceneConstants& constants,
                      const EquationOfState& eos, int default_layers, ParticleStore<D>& particles);

@@ -10,6 +10,7 @@ namespace flumen {
 namespace {
 
 struct StillWaterCase {
+  const char* scene;
   const char* wall_method;
   double max_pressure_l2;     // relative L2 of p against rho g (H - z)
   double max_speed_fraction;  // of sqrt(g H)
@@ -21,7 +22,7 @@ class StillWater2D : public ::testing::TestWithParam<StillWaterCase> {};
 TEST_P(StillWater2D, HydrostaticAtRestAfterTwoSeconds) {
   const auto& c = GetParam();
   // Given the shipped tank (H = 0.5 m, dp = H/25) with the wall method under test,
-  auto json = test::shipped_scene("still_water2d.json");
+  auto json = test::shipped_scene(c.scene);
   json["components"][4]["type"] = c.wall_method;
   const test::SceneFile scene(json);
   PluginCatalog catalog({FLUMEN_PLUGIN_BUILD_DIR});
@@ -48,9 +49,9 @@ TEST_P(StillWater2D, HydrostaticAtRestAfterTwoSeconds) {
   }
   const double l2 = std::sqrt(err2 / ref2), speed = umax / std::sqrt(g * H);
   std::printf(
-      "%s: pressure L2 = %.4f, max speed = %.5f sqrt(gH), min wall distance = %.3f dp (%zu "
+      "%s, %s: pressure L2 = %.4f, max speed = %.5f sqrt(gH), min wall distance = %.3f dp (%zu "
       "fluid)\n",
-      c.wall_method, l2, speed, dmin / dp, n);
+      c.scene, c.wall_method, l2, speed, dmin / dp, n);
   EXPECT_EQ(n, 1250u);
   EXPECT_LE(l2, c.max_pressure_l2);
   EXPECT_LT(speed, c.max_speed_fraction);
@@ -58,11 +59,17 @@ TEST_P(StillWater2D, HydrostaticAtRestAfterTwoSeconds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(WallMethods, StillWater2D,
-                         ::testing::Values(StillWaterCase{"boundary.dummy", 0.02, 0.01, 0.25},
-                                           StillWaterCase{"boundary.dynamic", 0.02, 0.01, 0.25}),
+                         ::testing::Values(
+                             StillWaterCase{"still_water2d.json", "boundary.dummy", 0.02, 0.01, 0.25},
+                             StillWaterCase{"still_water2d.json", "boundary.dynamic", 0.02, 0.01, 0.25},
+                             // The same tank from a fluid polygon and an open wall polyline.
+                             StillWaterCase{"still_water2d_polyline.json", "boundary.dummy", 0.02, 0.01,
+                                            0.25}),
                          [](const auto& info) {
                            std::string n = info.param.wall_method;
-                           return n.substr(n.find('.') + 1);
+                           std::string s = info.param.scene;
+                           return n.substr(n.find('.') + 1) +
+                                  (s.find("polyline") != std::string::npos ? "_polyline" : "");
                          });
 
 }  // namespace

@@ -37,6 +37,10 @@ const Schema& domain_schema();
 const Schema& fluid_box_schema();
 const Schema& wall_box_schema();
 const Schema& wall_block_schema();
+const Schema& fluid_polygon_schema();
+const Schema& wall_polyline_schema();
+const Schema& fluid_mesh_schema();
+const Schema& wall_mesh_schema();
 const Schema& output_schema();
 const Schema& run_schema();
 
