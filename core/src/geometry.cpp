@@ -20,9 +20,9 @@ struct TypeInfo {
 };
 
 const TypeInfo kTypes[] = {
-    {"fluid_box", fluid_box_schema, true, 0},       {"fluid_polygon", fluid_polygon_schema, true, 2},
-    {"fluid_mesh", fluid_mesh_schema, true, 3},     {"wall_box", wall_box_schema, false, 0},
-    {"wall_block", wall_block_schema, false, 0},    {"wall_polyline", wall_polyline_schema, false, 2},
+    {"fluid_box", fluid_box_schema, true, 0},    {"fluid_polygon", fluid_polygon_schema, true, 2},
+    {"fluid_mesh", fluid_mesh_schema, true, 3},  {"wall_box", wall_box_schema, false, 0},
+    {"wall_block", wall_block_schema, false, 0}, {"wall_polyline", wall_polyline_schema, false, 2},
     {"wall_mesh", wall_mesh_schema, false, 3},
 };
 
@@ -39,8 +39,9 @@ void bounding_box(GeometryObject& o, int dim, const std::string& file) {
     o.hi = o.params.vector("max");
     for (int d = 0; d < dim; ++d)
       if (!(o.hi[d] > o.lo[d]))
-        throw InputError(scene_error(file, o.path + "/max",
-                                     "max must exceed min along every axis (axis " + std::to_string(d) + ")"));
+        throw InputError(
+            scene_error(file, o.path + "/max",
+                        "max must exceed min along every axis (axis " + std::to_string(d) + ")"));
     return;
   }
   o.lo.assign(dim, INFINITY);
@@ -58,13 +59,15 @@ void bounding_box(GeometryObject& o, int dim, const std::string& file) {
     for (std::size_t k = 0; k + 3 < xy.size() + 2 && k + 2 < xy.size(); k += 2)
       if (xy[k] == xy[k + 2] && xy[k + 1] == xy[k + 3])
         throw InputError(scene_error(file, o.path + "/points",
-                                     "points " + std::to_string(k / 2) + " and " + std::to_string(k / 2 + 1) +
+                                     "points " + std::to_string(k / 2) + " and " +
+                                         std::to_string(k / 2 + 1) +
                                          " coincide (a zero-length segment)"));
     return;
   }
   for (const auto& t : o.mesh)
     for (const auto* v : {&t.a, &t.b, &t.c})
-      for (int d = 0; d < 3; ++d) o.lo[d] = std::min(o.lo[d], (*v)[d]), o.hi[d] = std::max(o.hi[d], (*v)[d]);
+      for (int d = 0; d < 3; ++d)
+        o.lo[d] = std::min(o.lo[d], (*v)[d]), o.hi[d] = std::max(o.hi[d], (*v)[d]);
 }
 
 }  // namespace
@@ -77,23 +80,27 @@ std::vector<GeometryObject> parse_geometry(const Scene& scene) {
     const std::string path = "/geometry/" + std::to_string(k);
     const auto& o = g[k];
     if (!o.is_object() || !o.contains("type") || !o.at("type").is_string())
-      throw InputError(scene_error(scene.file, path, "expected an object with a \"type\": " + known_types()));
+      throw InputError(
+          scene_error(scene.file, path, "expected an object with a \"type\": " + known_types()));
     const std::string type = o.at("type").get<std::string>();
     const TypeInfo* info = nullptr;
     for (const auto& t : kTypes)
       if (type == t.type) info = &t;
     if (!info)
-      throw InputError(scene_error(scene.file, path + "/type",
-                                   "unknown geometry type '" + type + "'; known: " + known_types()));
+      throw InputError(
+          scene_error(scene.file, path + "/type",
+                      "unknown geometry type '" + type + "'; known: " + known_types()));
     if (info->dimension != 0 && info->dimension != scene.dimension)
-      throw InputError(scene_error(scene.file, path + "/type",
-                                   "'" + type + "' is for " + std::to_string(info->dimension) + "D scenes"));
+      throw InputError(
+          scene_error(scene.file, path + "/type",
+                      "'" + type + "' is for " + std::to_string(info->dimension) + "D scenes"));
     GeometryObject obj;
     obj.type = type;
     obj.path = path;
     obj.params = validate_parameters(info->schema(), o, scene.file, path, type, scene.dimension);
     obj.fluid = info->fluid;
-    obj.name = obj.params.string("name").empty() ? type + "_" + std::to_string(k) : obj.params.string("name");
+    obj.name = obj.params.string("name").empty() ? type + "_" + std::to_string(k)
+                                                 : obj.params.string("name");
     for (const auto& other : objects)
       if (other.name == obj.name)
         throw InputError(scene_error(scene.file, path + "/name",
@@ -103,7 +110,8 @@ std::vector<GeometryObject> parse_geometry(const Scene& scene) {
       try {
         obj.mesh = read_stl(file, obj.params.number("scale"));
       } catch (const InputError& e) {
-        throw InputError(scene_error(scene.file, path + "/file", std::string(e.what()) + " (" + obj.name + ")"));
+        throw InputError(
+            scene_error(scene.file, path + "/file", std::string(e.what()) + " (" + obj.name + ")"));
       }
       if (obj.fluid) {
         const auto open = open_edge_count(obj.mesh);
@@ -120,8 +128,9 @@ std::vector<GeometryObject> parse_geometry(const Scene& scene) {
   bool any_fluid = false;
   for (const auto& o : objects) any_fluid |= o.fluid;
   if (!any_fluid)
-    throw InputError(scene_error(scene.file, "/geometry",
-                                 "the scene has no fluid object (fluid_box, fluid_polygon or fluid_mesh)"));
+    throw InputError(
+        scene_error(scene.file, "/geometry",
+                    "the scene has no fluid object (fluid_box, fluid_polygon or fluid_mesh)"));
   return objects;
 }
 
@@ -164,13 +173,15 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
     const auto& o = objects[object];
     Vec<D> lo, hi;
     for (int d = 0; d < D; ++d) lo[d] = o.lo[d], hi[d] = o.hi[d];
-    const long layers = o.params.has("layers") && o.params.integer("layers") > 0 ? o.params.integer("layers")
-                                                                                  : default_layers;
+    const long layers = o.params.has("layers") && o.params.integer("layers") > 0
+                            ? o.params.integer("layers")
+                            : default_layers;
     if (o.fluid || o.type == "wall_block") {
       // Lattice over the bounding box, kept where inside the object.
       std::array<long, 3> n{1, 1, 1};
       for (int d = 0; d < D; ++d) n[d] = std::lround((hi[d] - lo[d]) / dp);
-      if (n[0] * n[1] * n[2] <= 0) throw InputError(o.path + ": object '" + o.name + "' is smaller than one spacing");
+      if (n[0] * n[1] * n[2] <= 0)
+        throw InputError(o.path + ": object '" + o.name + "' is smaller than one spacing");
       Vec<D> v = Vec<D>::Zero();
       const auto& vel = o.fluid ? o.params.vector("velocity") : std::vector<double>{};
       if (!vel.empty()) {
@@ -186,16 +197,22 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
             const std::array<long, 3> idx{kx, ky, kz};
             Vec<D> xi;
             for (int d = 0; d < D; ++d) xi[d] = lo[d] + (idx[d] + 0.5) * dp;
-            if (o.type == "fluid_polygon" && !inside_polygon(o.params.vector("points"), xi[0], xi[1])) continue;
-            if (o.type == "fluid_mesh" && !inside_mesh(o.mesh, Eigen::Vector3d(xi[0], xi[1], xi[D - 1]))) continue;
+            if (o.type == "fluid_polygon" &&
+                !inside_polygon(o.params.vector("points"), xi[0], xi[1]))
+              continue;
+            if (o.type == "fluid_mesh" &&
+                !inside_mesh(o.mesh, Eigen::Vector3d(xi[0], xi[1], xi[D - 1])))
+              continue;
             if (!o.fluid) {
               add(xi, Vec<D>::Zero(), wall_density(xi[D - 1]), kWall, object);
             } else {
               const double depth = hi[D - 1] - xi[D - 1];
-              add(xi, v, hydrostatic ? eos.density_of(c.density * g * depth) : c.density, kFluid, object);
+              add(xi, v, hydrostatic ? eos.density_of(c.density * g * depth) : c.density, kFluid,
+                  object);
             }
           }
-      if (x.size() == before) throw InputError(o.path + ": object '" + o.name + "' contains no lattice point");
+      if (x.size() == before)
+        throw InputError(o.path + ": object '" + o.name + "' contains no lattice point");
     } else if (o.type == "wall_box") {
       const bool open_top = o.params.boolean("open_top");
       std::array<long, 3> n0{0, 0, 0}, n1{1, 1, 1};
@@ -235,8 +252,10 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
         normal[s] = side * Eigen::Vector2d(-t[1], t[0]);  // into the fluid
       }
       const double reach = layers * dp;
-      const long i0 = std::lround(std::floor((lo[0] - reach) / dp)), i1 = std::lround(std::ceil((hi[0] + reach) / dp));
-      const long j0 = std::lround(std::floor((lo[1] - reach) / dp)), j1 = std::lround(std::ceil((hi[1] + reach) / dp));
+      const long i0 = std::lround(std::floor((lo[0] - reach) / dp)),
+                 i1 = std::lround(std::ceil((hi[0] + reach) / dp));
+      const long j0 = std::lround(std::floor((lo[1] - reach) / dp)),
+                 j1 = std::lround(std::ceil((hi[1] + reach) / dp));
       for (long j = j0; j <= j1; ++j)
         for (long i = i0; i <= i1; ++i) {
           const Eigen::Vector2d q((i + 0.5) * dp, (j + 0.5) * dp);
@@ -253,7 +272,8 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
           if (t_best <= 0 || t_best >= 1) {  // nearest point is a vertex
             const bool start = t_best <= 0;
             if (!closed && ((start && s_best == 0) || (!start && s_best == segments - 1))) continue;
-            const std::size_t other = start ? (s_best + segments - 1) % segments : (s_best + 1) % segments;
+            const std::size_t other =
+                start ? (s_best + segments - 1) % segments : (s_best + 1) % segments;
             n = normal[s_best] + normal[other];
           }
           const Eigen::Vector2d foot = a[s_best] + t_best * (b[s_best] - a[s_best]);
@@ -263,28 +283,39 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
           add(xi, Vec<D>::Zero(), wall_density(xi[D - 1]), kWall, object);
         }
     } else if (o.type == "wall_mesh") {
-      // Each triangle is split into n^2 similar triangles, n = ceil(longest edge / dp);
-      // one particle at each small triangle's centroid, in layers behind the face.
-      const double side = o.params.string("fluid_side") == "inside" ? -1.0 : 1.0;
-      for (const auto& tri : o.mesh) {
-        const Eigen::Vector3d normal = side * tri.normal();  // points into the fluid
-        const double edge = std::max({(tri.b - tri.a).norm(), (tri.c - tri.b).norm(), (tri.a - tri.c).norm()});
-        const long n = std::max(1L, static_cast<long>(std::ceil(edge / dp - 1e-9)));
-        const Eigen::Vector3d e1 = (tri.b - tri.a) / n, e2 = (tri.c - tri.a) / n;
-        for (long i = 0; i < n; ++i)
-          for (long j = 0; i + j < n; ++j)
-            for (int up = 0; up < (i + j + 1 < n ? 2 : 1); ++up) {
-              // Upright small triangle (i, j) and, where it exists, the inverted one.
-              const Eigen::Vector3d centre =
-                  tri.a + e1 * (i + (up ? 2.0 : 1.0) / 3.0) + e2 * (j + (up ? 2.0 : 1.0) / 3.0);
-              for (long k = 0; k < layers; ++k) {
-                const Eigen::Vector3d q = centre - (k + 0.5) * dp * normal;
-                Vec<D> xi;
-                for (int d = 0; d < D; ++d) xi[d] = q[d];
-                add(xi, Vec<D>::Zero(), wall_density(xi[D - 1]), kWall, object);
-              }
-            }
+      // Wall particles on the world lattice (i + 1/2) dp within layers x dp of the
+      // surface, on its wall side: for a closed mesh, outside it when the fluid is
+      // inside (a tank) and inside it otherwise (an obstacle); for an open mesh, behind
+      // the nearest triangle's normal. Corners and edges are filled.
+      const bool fluid_inside = o.params.string("fluid_side") == "inside";
+      const bool closed = open_edge_count(o.mesh) == 0;
+      const double reach = layers * dp;
+      std::array<long, 3> n0{}, n1{};
+      for (int d = 0; d < 3; ++d) {
+        n0[d] = std::lround(std::floor((o.lo[d] - reach) / dp));
+        n1[d] = std::lround(std::ceil((o.hi[d] + reach) / dp));
       }
+      for (long kz = n0[2]; kz <= n1[2]; ++kz)
+        for (long ky = n0[1]; ky <= n1[1]; ++ky)
+          for (long kx = n0[0]; kx <= n1[0]; ++kx) {
+            const Eigen::Vector3d q((kx + 0.5) * dp, (ky + 0.5) * dp, (kz + 0.5) * dp);
+            double best = INFINITY;
+            std::size_t nearest = 0;
+            for (std::size_t t = 0; t < o.mesh.size(); ++t) {
+              const double d = (q - closest_point(o.mesh[t], q)).squaredNorm();
+              if (d < best) best = d, nearest = t;
+            }
+            if (best > reach * reach || best < 1e-18 * dp * dp) continue;
+            const bool wall_side =
+                closed ? inside_mesh(o.mesh, q) != fluid_inside
+                       : (q - closest_point(o.mesh[nearest], q)).dot(o.mesh[nearest].normal()) *
+                                 (fluid_inside ? 1 : -1) >
+                             0;
+            if (!wall_side) continue;
+            Vec<D> xi;
+            for (int d = 0; d < D; ++d) xi[d] = q[d];
+            add(xi, Vec<D>::Zero(), wall_density(xi[D - 1]), kWall, object);
+          }
     }
   }
   // Fluid overlapping a wall: a fluid particle within dp/2 of a wall particle.
@@ -301,7 +332,8 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
         if (kind[j] != kWall || (x[i] - x[j]).squaredNorm() >= r2) return;
         std::ostringstream os;
         os << objects[group[i]].path << ": fluid '" << objects[group[i]].name << "' overlaps wall '"
-           << objects[group[j]].name << "' (" << objects[group[j]].path << "): particles closer than dp/2 near (";
+           << objects[group[j]].name << "' (" << objects[group[j]].path
+           << "): particles closer than dp/2 near (";
         for (int d = 0; d < D; ++d) os << (d ? ", " : "") << x[i][d];
         os << ")";
         throw InputError(os.str());

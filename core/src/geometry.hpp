@@ -13,13 +13,14 @@
 namespace flumen {
 
 struct GeometryObject {
-  std::string type;  // fluid_box, fluid_polygon, fluid_mesh, wall_box, wall_block, wall_polyline, wall_mesh
+  std::string
+      type;  // fluid_box, fluid_polygon, fluid_mesh, wall_box, wall_block, wall_polyline, wall_mesh
   std::string path;  // JSON pointer in the scene, for messages
   std::string name;  // unique; particles of object k carry group k
   Parameters params;
   bool fluid = false;
-  std::vector<double> lo, hi;   // bounding box
-  std::vector<Triangle> mesh;   // for *_mesh objects
+  std::vector<double> lo, hi;  // bounding box
+  std::vector<Triangle> mesh;  // for *_mesh objects
 };
 
 // Validates /geometry (each object against its schema, meshes read and checked:

@@ -264,7 +264,9 @@ const Schema& wall_block_schema() {
 const Schema& fluid_polygon_schema() {
   static const Schema s = {
       text("name", "", "name of the object (default: fluid_polygon_<index>)"),
-      required(vector("points", {}, "m", "closed polygon x0, y0, x1, y1, ... (2D); lattice points inside are fluid", 0)),
+      required(vector("points", {}, "m",
+                      "closed polygon x0, y0, x1, y1, ... (2D); lattice points inside are fluid",
+                      0)),
       boolean("hydrostatic", true, "initialise density hydrostatically from the polygon's top"),
       vector("velocity", {}, "m/s", "initial velocity (default zero)"),
   };
@@ -274,7 +276,8 @@ const Schema& fluid_polygon_schema() {
 const Schema& wall_polyline_schema() {
   static const Schema s = {
       text("name", "", "name of the object (default: wall_polyline_<index>)"),
-      required(vector("points", {}, "m", "polyline x0, y0, x1, y1, ... (2D): the wall's fluid-side face", 0)),
+      required(vector("points", {}, "m",
+                      "polyline x0, y0, x1, y1, ... (2D): the wall's fluid-side face", 0)),
       boolean("closed", false, "join the last point to the first"),
       choice("fluid_side", "left", {"left", "right"},
              "side of the fluid, looking along the polyline; wall layers go to the other side"),
@@ -286,7 +289,8 @@ const Schema& wall_polyline_schema() {
 const Schema& fluid_mesh_schema() {
   static const Schema s = {
       text("name", "", "name of the object (default: fluid_mesh_<index>)"),
-      required(text("file", "", "STL file (ASCII or binary) of a closed surface, relative to the scene")),
+      required(text("file", "",
+                    "STL file (ASCII or binary) of a closed surface, relative to the scene")),
       number("scale", 1, "-", "factor applied to the STL coordinates", 1e-9, 1e9),
       boolean("hydrostatic", true, "initialise density hydrostatically from the mesh's top"),
       vector("velocity", {}, "m/s", "initial velocity (default zero)"),
@@ -297,7 +301,9 @@ const Schema& fluid_mesh_schema() {
 const Schema& wall_mesh_schema() {
   static const Schema s = {
       text("name", "", "name of the object (default: wall_mesh_<index>)"),
-      required(text("file", "", "STL file (ASCII or binary) of the wall's fluid-side surface, relative to the scene")),
+      required(text(
+          "file", "",
+          "STL file (ASCII or binary) of the wall's fluid-side surface, relative to the scene")),
       number("scale", 1, "-", "factor applied to the STL coordinates", 1e-9, 1e9),
       choice("fluid_side", "inside", {"inside", "outside"},
              "inside: fluid on the side opposite to the triangles' (counter-clockwise) normals, "

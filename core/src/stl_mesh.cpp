@@ -99,9 +99,31 @@ std::size_t open_edge_count(const std::vector<Triangle>& mesh) {
   return open;
 }
 
+Eigen::Vector3d closest_point(const Triangle& t, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d ab = t.b - t.a, ac = t.c - t.a, ap = p - t.a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return t.a;
+  const Eigen::Vector3d bp = p - t.b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return t.b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return t.a + ab * (d1 / (d1 - d3));
+  const Eigen::Vector3d cp = p - t.c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return t.c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return t.a + ac * (d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+    return t.b + (t.c - t.b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const double denom = 1 / (va + vb + vc);
+  return t.a + ab * (vb * denom) + ac * (vc * denom);
+}
+
 bool inside_mesh(const std::vector<Triangle>& mesh, const Eigen::Vector3d& p) {
   // An irrational direction makes hits exactly on edges or vertices improbable.
-  const Eigen::Vector3d d = Eigen::Vector3d(1.0, std::sqrt(2.0) * 1e-3, std::sqrt(3.0) * 1e-3).normalized();
+  const Eigen::Vector3d d =
+      Eigen::Vector3d(1.0, std::sqrt(2.0) * 1e-3, std::sqrt(3.0) * 1e-3).normalized();
   int crossings = 0;
   for (const auto& t : mesh) crossings += ray_hits(t, p, d);
   return crossings % 2 == 1;

@@ -23,6 +23,9 @@ std::vector<Triangle> read_stl(const std::string& path, double scale = 1.0);
 // vertices closer than 1e-9 of the bounding-box diagonal are the same vertex.
 std::size_t open_edge_count(const std::vector<Triangle>& mesh);
 
+// The point of the triangle nearest to p (Ericson 2005, Real-Time Collision Detection 5.1.5).
+Eigen::Vector3d closest_point(const Triangle& t, const Eigen::Vector3d& p);
+
 // Inside test for a closed mesh: parity of crossings of a ray from p.
 bool inside_mesh(const std::vector<Triangle>& mesh, const Eigen::Vector3d& p);
 

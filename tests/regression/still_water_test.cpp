@@ -58,19 +58,19 @@ TEST_P(StillWater2D, HydrostaticAtRestAfterTwoSeconds) {
   EXPECT_GE(dmin, c.min_wall_distance * dp);
 }
 
-INSTANTIATE_TEST_SUITE_P(WallMethods, StillWater2D,
-                         ::testing::Values(
-                             StillWaterCase{"still_water2d.json", "boundary.dummy", 0.02, 0.01, 0.25},
-                             StillWaterCase{"still_water2d.json", "boundary.dynamic", 0.02, 0.01, 0.25},
-                             // The same tank from a fluid polygon and an open wall polyline.
-                             StillWaterCase{"still_water2d_polyline.json", "boundary.dummy", 0.02, 0.01,
-                                            0.25}),
-                         [](const auto& info) {
-                           std::string n = info.param.wall_method;
-                           std::string s = info.param.scene;
-                           return n.substr(n.find('.') + 1) +
-                                  (s.find("polyline") != std::string::npos ? "_polyline" : "");
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    WallMethods, StillWater2D,
+    ::testing::Values(StillWaterCase{"still_water2d.json", "boundary.dummy", 0.02, 0.01, 0.25},
+                      StillWaterCase{"still_water2d.json", "boundary.dynamic", 0.02, 0.01, 0.25},
+                      // The same tank from a fluid polygon and an open wall polyline.
+                      StillWaterCase{"still_water2d_polyline.json", "boundary.dummy", 0.02, 0.01,
+                                     0.25}),
+    [](const auto& info) {
+      std::string n = info.param.wall_method;
+      std::string s = info.param.scene;
+      return n.substr(n.find('.') + 1) +
+             (s.find("polyline") != std::string::npos ? "_polyline" : "");
+    });
 
 }  // namespace
 }  // namespace flumen
