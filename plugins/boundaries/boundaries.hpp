@@ -7,5 +7,6 @@ namespace flumen::boundaries {
 
 void register_dynamic(Registry& registry);
 void register_dummy(Registry& registry);
+void register_repulsive(Registry& registry);
 
 }  // namespace flumen::boundaries

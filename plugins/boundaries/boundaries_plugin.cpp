@@ -4,4 +4,5 @@
 FLUMEN_PLUGIN(flumen_boundaries, registry) {
   flumen::boundaries::register_dynamic(registry);
   flumen::boundaries::register_dummy(registry);
+  flumen::boundaries::register_repulsive(registry);
 }

@@ -13,7 +13,8 @@ template <int D>
 class ContinuityEquation final : public Component<D> {
  public:
   explicit ContinuityEquation(const Parameters& p)
-      : density_ratio_(p.string("form") == "dualsphysics") {}
+      : density_ratio_(p.string("form") == "dualsphysics"),
+        exclude_walls_(p.string("walls") == "exclude") {}
   void setup(SetupContext<D>& s) override {
     s.add_stage({"continuity",
                  Phase::rates,
@@ -38,13 +39,14 @@ class ContinuityEquation final : public Component<D> {
       double sum = 0;
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
         const std::uint32_t j = nl.j[k];
+        if (exclude_walls_ && kind[j] != kFluid) continue;
         const double uxw = (u[i] - u[j]).dot(x[i] - x[j]) * nl.f[k];
         sum += density_ratio_ ? m[j] * uxw / rho[j] : m[j] * uxw;
       }
       drho[i] += density_ratio_ ? rho[i] * sum : sum;
     });
   }
-  bool density_ratio_;
+  bool density_ratio_, exclude_walls_;
 };
 
 }  // namespace
@@ -56,7 +58,9 @@ void register_continuity(Registry& registry) {
        "density rate of fluid particles from the velocity divergence",
        "seed eq. (31); Monaghan (1992); DualSPHysics form: Crespo et al. (2015) CPC 187:204",
        {choice("form", "seed", {"seed", "dualsphysics"},
-               "seed: sum m_j u_ij.gradW; dualsphysics: sum m_j (rho_i/rho_j) u_ij.gradW")}});
+               "seed: sum m_j u_ij.gradW; dualsphysics: sum m_j (rho_i/rho_j) u_ij.gradW"),
+        choice("walls", "include", {"include", "exclude"},
+               "include wall particles in the sum (particle walls) or not (repulsive walls)")}});
 }
 
 }  // namespace flumen::fluid

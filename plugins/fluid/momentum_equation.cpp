@@ -12,7 +12,9 @@ namespace {
 template <int D>
 class MomentumEquation final : public Component<D> {
  public:
-  explicit MomentumEquation(const Parameters& p) : symmetric_(p.string("form") == "symmetric") {}
+  explicit MomentumEquation(const Parameters& p)
+      : symmetric_(p.string("form") == "symmetric"),
+        exclude_walls_(p.string("walls") == "exclude") {}
   void setup(SetupContext<D>& s) override {
     s.add_stage({"pressure_gradient",
                  Phase::rates,
@@ -38,6 +40,7 @@ class MomentumEquation final : public Component<D> {
       const double pi_term = p[i] / (rho[i] * rho[i]);
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
         const std::uint32_t j = nl.j[k];
+        if (exclude_walls_ && kind[j] != kFluid) continue;
         const double bracket =
             symmetric_ ? (p[i] + p[j]) / (rho[i] * rho[j]) : pi_term + p[j] / (rho[j] * rho[j]);
         sum += (m[j] * bracket * nl.f[k]) * (x[i] - x[j]);
@@ -45,7 +48,7 @@ class MomentumEquation final : public Component<D> {
       a[i] -= sum;
     });
   }
-  bool symmetric_;
+  bool symmetric_, exclude_walls_;
 };
 
 }  // namespace
@@ -57,7 +60,9 @@ void register_momentum(Registry& registry) {
        "pressure-gradient acceleration of fluid particles",
        "seed eq. (32) (erratum: the bracket is a scalar); Monaghan (1992)",
        {choice("form", "seed", {"seed", "symmetric"},
-               "seed: p_i/rho_i^2 + p_j/rho_j^2; symmetric: (p_i + p_j)/(rho_i rho_j)")}});
+               "seed: p_i/rho_i^2 + p_j/rho_j^2; symmetric: (p_i + p_j)/(rho_i rho_j)"),
+        choice("walls", "include", {"include", "exclude"},
+               "include wall particles in the sum (particle walls) or not (repulsive walls)")}});
 }
 
 }  // namespace flumen::fluid

@@ -12,9 +12,10 @@ namespace {
 struct StillWaterCase {
   const char* scene;
   const char* wall_method;
-  double max_pressure_l2;     // relative L2 of p against rho g (H - z)
-  double max_speed_fraction;  // of sqrt(g H)
-  double min_wall_distance;   // in dp, from the inner wall faces
+  double max_pressure_l2;      // relative L2 of p against rho g (H - z)
+  double max_speed_fraction;   // of sqrt(g H)
+  double min_wall_distance;    // in dp, from the inner wall faces
+  bool exclude_walls = false;  // walls outside the SPH sums (repulsive walls)
 };
 
 class StillWater2D : public ::testing::TestWithParam<StillWaterCase> {};
@@ -24,6 +25,7 @@ TEST_P(StillWater2D, HydrostaticAtRestAfterTwoSeconds) {
   // Given the shipped tank (H = 0.5 m, dp = H/25) with the wall method under test,
   auto json = test::shipped_scene(c.scene);
   json["components"][4]["type"] = c.wall_method;
+  if (c.exclude_walls) json["components"][0]["walls"] = json["components"][1]["walls"] = "exclude";
   const test::SceneFile scene(json);
   PluginCatalog catalog({FLUMEN_PLUGIN_BUILD_DIR});
   auto sim = Simulation::create(load_scene(scene.path), catalog);
@@ -60,11 +62,14 @@ TEST_P(StillWater2D, HydrostaticAtRestAfterTwoSeconds) {
 
 INSTANTIATE_TEST_SUITE_P(
     WallMethods, StillWater2D,
-    ::testing::Values(StillWaterCase{"still_water2d.json", "boundary.dummy", 0.02, 0.01, 0.25},
-                      StillWaterCase{"still_water2d.json", "boundary.dynamic", 0.02, 0.01, 0.25},
-                      // The same tank from a fluid polygon and an open wall polyline.
-                      StillWaterCase{"still_water2d_polyline.json", "boundary.dummy", 0.02, 0.01,
-                                     0.25}),
+    ::testing::Values(
+        StillWaterCase{"still_water2d.json", "boundary.dummy", 0.02, 0.01, 0.25},
+        StillWaterCase{"still_water2d.json", "boundary.dynamic", 0.02, 0.01, 0.25},
+        // The same tank from a fluid polygon and an open wall polyline.
+        StillWaterCase{"still_water2d_polyline.json", "boundary.dummy", 0.02, 0.01, 0.25},
+        // Monaghan & Kajtar (2009) repulsive walls are not settled after 2 s
+        // (measured L2 11.8 %, max speed 0.28 sqrt(gH)); the bounds state that.
+        StillWaterCase{"still_water2d.json", "boundary.repulsive", 0.15, 0.35, 0.25, true}),
     [](const auto& info) {
       std::string n = info.param.wall_method;
       std::string s = info.param.scene;
