@@ -10,6 +10,7 @@ add_library(flumen_core SHARED
   src/parameters.cpp
   src/particle_store.cpp
   src/plugin_catalog.cpp
+  src/plugin_errors.cpp
   src/registry.cpp
   src/scene.cpp
   src/simulation.cpp

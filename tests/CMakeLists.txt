@@ -5,7 +5,8 @@ set(FLUMEN_TEST_DEFINITIONS
   FLUMEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   FLUMEN_PLUGIN_BUILD_DIR="${FLUMEN_PLUGIN_OUTPUT_DIR}"
   FLUMEN_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_plugins"
-  FLUMEN_TEST_DUPLICATE_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_plugins_duplicate")
+  FLUMEN_TEST_DUPLICATE_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_plugins_duplicate"
+  FLUMEN_TEST_THROWING_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_plugins_throwing")
 
 include(GoogleTest)
 function(flumen_test name label)
@@ -46,8 +47,13 @@ flumen_test(unit_tests unit
   ${PROJECT_SOURCE_DIR}/plugins/boundaries/wall_object_motion.cpp
   ${PROJECT_SOURCE_DIR}/plugins/boundaries/semi_analytic_wendland2d.cpp
   ${PROJECT_SOURCE_DIR}/plugins/boundaries/semi_analytic_wendland3d.cpp)
-flumen_test(cli_tests unit unit/cli_errors_test.cpp unit/cli_commands_test.cpp unit/geometry_test.cpp)
-add_dependencies(cli_tests flumen_test_wrong_abi)
+# A plugin that throws every kind of exception from every place a plugin is called.
+flumen_add_plugin(flumen_test_throwing SOURCES plugins/throwing_plugin.cpp
+                  OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_plugins_throwing)
+
+flumen_test(cli_tests unit unit/cli_errors_test.cpp unit/cli_commands_test.cpp unit/geometry_test.cpp
+  unit/plugin_errors_test.cpp unit/output_fields_test.cpp)
+add_dependencies(cli_tests flumen_test_wrong_abi flumen_test_throwing)
 flumen_test(regression_tests regression regression/dambreak2d_test.cpp regression/still_water_test.cpp regression/piston_test.cpp
   regression/dambreak_buchner_test.cpp regression/still_water3d_test.cpp regression/viscous_flow_test.cpp
   regression/momentum_conservation_test.cpp regression/taylor_green_test.cpp

@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -82,6 +83,72 @@ inline nlohmann::json shipped_scene(const std::string& name) {
   auto json = read_json(std::string(FLUMEN_SOURCE_DIR) + "/configs/" + name);
   json["output"]["frame_interval"] = 0;
   return json;
+}
+
+// One DataArray of a VTK frame written by flumen: its Name and its decoded payload
+// (without the UInt32 size header).
+struct FrameArray {
+  std::string name;
+  int components = 1;
+  std::vector<unsigned char> bytes;
+  bool complete = false;  // the size header matches the payload
+};
+
+// The DataArrays of a frame's text, in file order (base64 decoded).
+inline std::vector<FrameArray> frame_arrays(const std::string& vtp) {
+  auto value = [](char ch) -> int {
+    if (ch >= 'A' && ch <= 'Z') return ch - 'A';
+    if (ch >= 'a' && ch <= 'z') return ch - 'a' + 26;
+    if (ch >= '0' && ch <= '9') return ch - '0' + 52;
+    if (ch == '+') return 62;
+    if (ch == '/') return 63;
+    return -1;
+  };
+  auto attribute = [&](std::size_t tag, const std::string& key) {
+    const std::size_t a = vtp.find(key + "=\"", tag);
+    if (a == std::string::npos) return std::string();
+    const std::size_t b = vtp.find('"', a + key.size() + 2);
+    return vtp.substr(a + key.size() + 2, b - a - key.size() - 2);
+  };
+  std::vector<FrameArray> arrays;
+  for (std::size_t tag = vtp.find("<DataArray"); tag != std::string::npos;
+       tag = vtp.find("<DataArray", tag + 1)) {
+    FrameArray array;
+    array.name = attribute(tag, "Name");
+    const std::string components = attribute(tag, "NumberOfComponents");
+    array.components = components.empty() ? 1 : std::stoi(components);
+    const std::size_t a = vtp.find_first_not_of(" \n", vtp.find('>', tag) + 1);
+    const std::size_t b = vtp.find('<', a);
+    std::vector<unsigned char> bytes;
+    unsigned buffer = 0;
+    int bits = 0;
+    bool valid = true;
+    for (std::size_t k = a; k < b; ++k) {
+      const char ch = vtp[k];
+      if (ch == '=' || ch == ' ' || ch == '\n') continue;
+      const int v = value(ch);
+      if (v < 0) {
+        valid = false;
+        break;
+      }
+      buffer = (buffer << 6) | unsigned(v);
+      bits += 6;
+      if (bits >= 8) bits -= 8, bytes.push_back((buffer >> bits) & 0xff);
+    }
+    std::uint32_t header = 0;
+    if (valid && bytes.size() >= 4) {
+      for (int k = 3; k >= 0; --k) header = (header << 8) | bytes[k];
+      array.complete = bytes.size() == 4 + header;
+      array.bytes.assign(bytes.begin() + 4, bytes.end());
+    }
+    arrays.push_back(std::move(array));
+  }
+  return arrays;
+}
+
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
 }
 
 }  // namespace flumen::test

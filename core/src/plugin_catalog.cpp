@@ -197,6 +197,11 @@ std::shared_ptr<LoadedLibrary> load_plugin_library(const std::string& path) {
     throw InputError(path + ": plugin build tag '" + info->build_tag +
                      "' does not match the core's '" + FLUMEN_BUILD_TAG +
                      "'; rebuild the plugin with the same compiler and flumen");
+  // A plugin library is never unloaded before the process ends: an exception, a
+  // std::function or a static object it created may still point into its code when the
+  // host reports an error (unloading it first turned such a report into SIGSEGV).
+  static auto* resident = new std::vector<std::shared_ptr<boost::dll::shared_library>>;
+  resident->push_back(lib);
   auto loaded = std::make_shared<LoadedLibrary>();
   loaded->handle = lib;
   loaded->path = path;

@@ -85,6 +85,20 @@ void apply_override(json& root, const std::string& file, const std::string& item
   } catch (const json::exception&) {
     throw InputError("--set '" + item + "': '" + path + "' is not a valid path");
   }
+  // "list.-=value" appends to a list (JSON pointer's "-": past the last element); the
+  // list is created when its parent object has none yet.
+  if (!ptr.empty() && ptr.back() == "-") {
+    auto parent = ptr.parent_pointer();
+    if (!parent.empty() && !root.contains(parent) && root.contains(parent.parent_pointer()) &&
+        root.at(parent.parent_pointer()).is_object())
+      root[parent] = json::array();
+    if (!root.contains(parent) || !root.at(parent).is_array())
+      throw InputError(scene_error(file, parent.to_string(),
+                                   "--set: '-' appends to a list, and "
+                                   "there is no list here"));
+    root.at(parent).push_back(parse_override_value(item.substr(eq + 1)));
+    return;
+  }
   // The parent must exist; the key itself may be new (it is validated later).
   if (!ptr.empty()) {
     auto parent = ptr.parent_pointer();

@@ -16,6 +16,7 @@
 #include "flumen/error.hpp"
 #include "flumen/parallel.hpp"
 #include "geometry.hpp"
+#include "plugin_errors.hpp"
 #include "vtk_writer.hpp"
 
 namespace flumen {
@@ -105,6 +106,7 @@ class SimulationImpl final : public Simulation {
     Stage<D> stage;
     std::string component;
     double seconds = 0;
+    std::string path;  // JSON pointer of the component's block ("" for the core)
   };
   class Setup;
 
@@ -112,6 +114,10 @@ class SimulationImpl final : public Simulation {
   ResolvedComponent resolve(const json& block, const std::string& path, const std::string& kind,
                             const PluginCatalog& catalog) const;
   void order_stages();
+  void choose_frame_fields();
+  void report_start(const std::string& out, bool writes, long max_steps);
+  // After the first step: its dt and the number of steps it suggests.
+  void report_first_step() const;
   void run_phase(Phase phase, double time);
   void evaluate_rates(double time);
   // Brings positions along periodic axes back into [min, max).
@@ -135,16 +141,26 @@ class SimulationImpl final : public Simulation {
   NeighbourList neighbours_;
   std::vector<StageEntry> stages_;
   std::array<std::vector<std::size_t>, kPhaseCount> phase_stages_;
-  std::vector<std::pair<std::string, TimeStepLimit<D>>> limits_;
+  struct LimitEntry {
+    std::string name, path;
+    TimeStepLimit<D> limit;
+  };
+  std::vector<LimitEntry> limits_;
   IntegratorFunction<D> integrator_;
-  std::string integrator_name_;
+  std::string integrator_name_, integrator_path_;
+  // Set once an exception from plugin code has been given its place (stage, step), so
+  // that an enclosing call (the integrator around a stage) does not place it again.
+  bool error_placed_ = false;
+  // "step 12 (t = 0.0105 s)": the place of a run error in time.
+  std::string when() const;
   std::vector<std::pair<std::string, std::vector<std::string>>> probe_outputs_;
   struct SummaryFigure {
-    std::string component, name;
+    std::string component, name, path;
     std::function<double()> value;
   };
   std::vector<SummaryFigure> summary_figures_;
   std::vector<std::unique_ptr<std::ofstream>> probe_files_;
+  std::vector<FrameField> frame_fields_;  // /output/fields
 
   std::vector<std::string> object_names_;
   std::vector<WallSurface<D>> wall_surfaces_;
@@ -167,7 +183,8 @@ class SimulationImpl final : public Simulation {
 template <int D>
 class SimulationImpl<D>::Setup final : public SetupContext<D> {
  public:
-  Setup(SimulationImpl& sim, std::string name) : sim_(sim), name_(std::move(name)) {}
+  Setup(SimulationImpl& sim, std::string name, std::string path)
+      : sim_(sim), name_(std::move(name)), path_(std::move(path)) {}
   ParticleStore<D>& particles() override { return sim_.particles_; }
   const SceneConstants& constants() const override { return sim_.constants_; }
   const Kernel& kernel() const override { return *sim_.kernel_; }
@@ -189,10 +206,10 @@ class SimulationImpl<D>::Setup final : public SetupContext<D> {
   }
   const std::vector<WallSurface<D>>& wall_surfaces() const override { return sim_.wall_surfaces_; }
   void add_stage(Stage<D> stage) override {
-    sim_.stages_.push_back({std::move(stage), name_, 0.0});
+    sim_.stages_.push_back({std::move(stage), name_, 0.0, path_});
   }
   void add_time_step_limit(std::string name, TimeStepLimit<D> limit) override {
-    sim_.limits_.emplace_back(name_ + ": " + name, std::move(limit));
+    sim_.limits_.push_back({name_ + ": " + name, path_, std::move(limit)});
   }
   void set_integrator(IntegratorFunction<D> integrator) override {
     if (sim_.integrator_)
@@ -201,6 +218,7 @@ class SimulationImpl<D>::Setup final : public SetupContext<D> {
                                        " already did; name only one"));
     sim_.integrator_ = std::move(integrator);
     sim_.integrator_name_ = name_;
+    sim_.integrator_path_ = path_;
   }
   int add_probe_output(const std::string& probe, std::vector<std::string> columns) override {
     for (const auto& [n, c] : sim_.probe_outputs_)
@@ -212,12 +230,12 @@ class SimulationImpl<D>::Setup final : public SetupContext<D> {
     return static_cast<int>(sim_.probe_outputs_.size()) - 1;
   }
   void add_summary_figure(const std::string& name, std::function<double()> value) override {
-    sim_.summary_figures_.push_back({name_, name, std::move(value)});
+    sim_.summary_figures_.push_back({name_, name, path_, std::move(value)});
   }
 
  private:
   SimulationImpl& sim_;
-  std::string name_;
+  std::string name_, path_;
 };
 
 template <int D>
@@ -279,15 +297,16 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
     : scene_(scene) {
   const auto& r = scene_.root;
   const std::string& file = scene_.file;
-  auto section = [&](const char* key, const Schema& schema) {
+  auto section = [&](const char* key, const Schema& schema,
+                     const std::vector<std::string>& ignored = {"type"}) {
     const json empty = json::object();
     return validate_parameters(schema, r.contains(key) ? r.at(key) : empty, file,
-                               std::string("/") + key, "", D);
+                               std::string("/") + key, "", D, ignored);
   };
   const Parameters fluid = section("fluid", fluid_schema());
   const Parameters disc = section("discretisation", discretisation_schema());
   const Parameters domain = section("domain", domain_schema());
-  const Parameters output = section("output", output_schema());
+  const Parameters output = section("output", output_schema(), {"fields"});
   const Parameters run = section("run", run_schema());
   const auto geometry = parse_geometry(scene_);
   for (const auto& o : geometry) object_names_.push_back(o.name);
@@ -360,9 +379,19 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
   frame_interval_ = output.number("frame_interval");
   write_probes_ = output.boolean("probes");
 
-  kernel_ = load(kernel_c, catalog).make_kernel(kernel_c.params, constants_);
-  constants_.support_radius = kernel_->support_factor() * constants_.smoothing_length;
-  eos_ = load(eos_c, catalog).make_eos(eos_c.params, constants_);
+  const auto& kernel_entry = load(kernel_c, catalog);
+  try {
+    kernel_ = kernel_entry.make_kernel(kernel_c.params, constants_);
+    constants_.support_radius = kernel_->support_factor() * constants_.smoothing_length;
+  } catch (...) {
+    rethrow_setup_error(file, kernel_c.path, kernel_c.name);
+  }
+  const auto& eos_entry = load(eos_c, catalog);
+  try {
+    eos_ = eos_entry.make_eos(eos_c.params, constants_);
+  } catch (...) {
+    rethrow_setup_error(file, eos_c.path, eos_c.name);
+  }
 
   const int layers =
       static_cast<int>(std::ceil(constants_.support_radius / constants_.spacing - 1e-9));
@@ -401,22 +430,20 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
                                   d[i] = 0;
                                 });
                               }},
-                     "core", 0.0});
+                     "core", 0.0, ""});
 
   auto make = [&](const ResolvedComponent& c) {
     const RegistryEntry& e = load(c, catalog);
-    std::unique_ptr<Component<D>> comp;
-    if constexpr (D == 2)
-      comp = e.make_2d(c.params);
-    else
-      comp = e.make_3d(c.params);
-    Setup setup(*this, c.name);
+    Setup setup(*this, c.name, c.path);
     try {
-      comp->setup(setup);
-    } catch (const InputError& err) {
-      throw InputError(scene_error(file, c.path, err.what()));
+      if constexpr (D == 2)
+        components_.push_back(e.make_2d(c.params));
+      else
+        components_.push_back(e.make_3d(c.params));
+      components_.back()->setup(setup);
+    } catch (...) {
+      rethrow_setup_error(file, c.path, c.name);
     }
-    components_.push_back(std::move(comp));
   };
   make(integ_c);
   if (!integrator_)
@@ -447,8 +474,56 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
                                     }
                                 });
                               }},
-                     eos_c.name, 0.0});
+                     eos_c.name, 0.0, eos_c.path});
+  choose_frame_fields();
   order_stages();
+}
+
+template <int D>
+void SimulationImpl<D>::choose_frame_fields() {
+  // /output/fields: further columns for the frames, by name, or "all" of them. The
+  // frames always hold position, velocity, density, pressure, kind, id and group.
+  const auto& r = scene_.root;
+  if (!r.contains("output") || !r.at("output").contains("fields")) return;
+  const json& fields = r.at("output").at("fields");
+  static const std::vector<std::string> always = {"position", "velocity", "density", "pressure",
+                                                  "kind",     "id",       "group"};
+  std::vector<FrameField> available;
+  for (const auto& f : particles_.fields()) {
+    if (std::find(always.begin(), always.end(), f.name) != always.end()) continue;
+    available.push_back(
+        {f.name, f.vector,
+         f.vector ? particles_.find_vector(f.name).index : particles_.find_scalar(f.name).index});
+  }
+  std::string names;
+  for (const auto& f : available) names += (names.empty() ? "" : ", ") + f.name;
+  if (names.empty()) names = "none";
+  if (fields.is_string() && fields.get<std::string>() == "all") {
+    frame_fields_ = available;
+    return;
+  }
+  if (!fields.is_array())
+    throw InputError(scene_error(scene_.file, "/output/fields",
+                                 "expected a list of field names or \"all\"; fields of this "
+                                 "scene: " +
+                                     names));
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    const std::string at = "/output/fields/" + std::to_string(k);
+    if (!fields[k].is_string())
+      throw InputError(scene_error(scene_.file, at, "expected a field name"));
+    const std::string name = fields[k].get<std::string>();
+    if (std::find(always.begin(), always.end(), name) != always.end()) continue;
+    auto it = std::find_if(available.begin(), available.end(),
+                           [&](const FrameField& f) { return f.name == name; });
+    if (it == available.end())
+      throw InputError(scene_error(scene_.file, at,
+                                   "unknown field '" + name + "'; fields of this scene: " + names +
+                                       " (always written: position, velocity, density, "
+                                       "pressure, kind, id, group)"));
+    if (std::none_of(frame_fields_.begin(), frame_fields_.end(),
+                     [&](const FrameField& f) { return f.name == name; }))
+      frame_fields_.push_back(*it);
+  }
 }
 
 template <int D>
@@ -551,10 +626,57 @@ template <int D>
 void SimulationImpl<D>::run_phase(Phase phase, double time) {
   auto ctx = step_context(time);
   for (std::size_t k : phase_stages_[static_cast<int>(phase)]) {
+    auto& entry = stages_[k];
     const auto t0 = Clock::now();
-    stages_[k].stage.run(ctx);
-    stages_[k].seconds += seconds_since(t0);
+    try {
+      entry.stage.run(ctx);
+    } catch (...) {
+      error_placed_ = true;
+      rethrow_run_error(scene_.file, entry.path,
+                        when() + ", stage '" + entry.stage.name + "' of " + entry.component + " (" +
+                            to_string(phase) + ")");
+    }
+    entry.seconds += seconds_since(t0);
   }
+}
+
+template <int D>
+void SimulationImpl<D>::report_start(const std::string& out, bool writes, long max_steps) {
+  // One block before the first step: what is being simulated, how finely, how long it
+  // will take in steps, and where the results go.
+  std::size_t fluid = 0;
+  for (std::size_t i = 0; i < particles_.size(); ++i) fluid += particles_.kind()[i] == kFluid;
+  spdlog::info("scene {} ({}, {}D): {} particles, {} fluid and {} wall, in {} objects", scene_.name,
+               scene_.file, D, particles_.size(), fluid, particles_.size() - fluid,
+               object_names_.size());
+  spdlog::info(
+      "dp = {:.4g} m, h = {:.4g} m, support {:.4g} m, c0 = {:.4g} m/s, end time {:.4g} s{}",
+      constants_.spacing, constants_.smoothing_length, constants_.support_radius,
+      eos_->reference_sound_speed(), end_time_,
+      max_steps > 0 ? fmt::format(" or {} steps", max_steps) : std::string());
+  if (!writes) return;
+  std::string probes;
+  if (write_probes_)
+    for (const auto& [name, columns] : probe_outputs_)
+      probes += (probes.empty() ? "" : ", ") + name;
+  spdlog::info("output: {}/ ({}; probes: {})", out,
+               frame_interval_ > 0 ? fmt::format("a frame every {:.4g} s", frame_interval_)
+                                   : std::string("no frames"),
+               probes.empty() ? std::string("none") : probes);
+}
+
+template <int D>
+void SimulationImpl<D>::report_first_step() const {
+  const double steps = dt_ > 0 ? (end_time_ - time_) / dt_ : 0;
+  spdlog::info("first dt = {:.3e} s: about {:.0f} more steps at this dt", dt_, steps);
+}
+
+template <int D>
+std::string SimulationImpl<D>::when() const {
+  std::ostringstream os;
+  os.precision(6);
+  os << "step " << step_ << " (t = " << time_ << " s)";
+  return os.str();
 }
 
 template <int D>
@@ -622,7 +744,14 @@ double SimulationImpl<D>::time_step_limit() {
       u.size(), 0.0, [&](std::size_t i) { return kind[i] == kFluid ? u[i].norm() : 0.0; });
   double dt = h / std::max(eos_->reference_sound_speed(), 10 * vmax);
   if (amax > 0) dt = std::min(dt, std::sqrt(h / amax));
-  for (const auto& [name, limit] : limits_) dt = std::min(dt, limit(particles_));
+  for (const auto& l : limits_) {
+    try {
+      dt = std::min(dt, l.limit(particles_));
+    } catch (...) {
+      error_placed_ = true;
+      rethrow_run_error(scene_.file, l.path, when() + ", time-step limit " + l.name);
+    }
+  }
   return dt;
 }
 
@@ -806,7 +935,8 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
     const auto t0 = Clock::now();
     char name[64];
     std::snprintf(name, sizeof name, "frame_%06ld.vtp", frame++);
-    write_vtp_frame<D>((fs::path(out) / "frames" / name).string(), particles_, time_);
+    write_vtp_frame<D>((fs::path(out) / "frames" / name).string(), particles_, time_,
+                       frame_fields_);
     pvd->add(time_, std::string("frames/") + name);
     output_seconds += seconds_since(t0);
   };
@@ -815,25 +945,41 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   ictx.evaluate_rates = [this](double t) { evaluate_rates(t); };
   ictx.time_step = [this]() { return time_step_limit(); };
 
-  // Initial state: pressure from the EOS (and any boundary state) before frame 0.
-  cells_.build(particles_.position());
-  particles_.permute(cells_.order());
-  list_stale_ = true;
-  evaluate_rates(time_);
-  run_phase(Phase::observe, time_);
-  write_frame();
-  s.mass_start = total_mass();
-  s.energy_start = total_energy();
   s.min_dt = INFINITY;
   double next_frame = frame_interval_;
-  // Stage times count the time loop only, not the initial evaluation.
-  for (auto& st : stages_) st.seconds = 0;
-  neighbour_seconds_ = 0;
-  list_builds_ = 0;
-  const auto wall0 = Clock::now();
+  auto wall0 = Clock::now();
   auto last_progress = wall0;
   long last_progress_step = 0;
+  // Any exception (a guard, or plugin code already given its place) stops the run;
+  // what was written stays, summary.json records the failure, then it is rethrown.
+  std::exception_ptr failure;
+  auto fail = [&](std::exception_ptr e) {
+    if (failure) return;
+    failure = e;
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::exception& x) {
+      s.status = std::string("failed: ") + x.what();
+    } catch (...) {
+      s.status = "failed: unknown exception";
+    }
+  };
   try {
+    // Initial state: pressure from the EOS (and any boundary state) before frame 0.
+    cells_.build(particles_.position());
+    particles_.permute(cells_.order());
+    list_stale_ = true;
+    evaluate_rates(time_);
+    run_phase(Phase::observe, time_);
+    if (options.progress) report_start(out, options.write_output, max_steps);
+    write_frame();
+    s.mass_start = total_mass();
+    s.energy_start = total_energy();
+    // Stage times count the time loop only, not the initial evaluation.
+    for (auto& st : stages_) st.seconds = 0;
+    neighbour_seconds_ = 0;
+    list_builds_ = 0;
+    wall0 = last_progress = Clock::now();
     while (time_ < end_time_ * (1 - 1e-12) && (max_steps == 0 || step_ < max_steps)) {
       if (step_ % reorder_interval_ == 0 && list_outdated()) {
         // Reorder by cell only when the neighbour list must be rebuilt anyway.
@@ -845,12 +991,19 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
       }
       ictx.time = time_;
       ictx.step = step_;
-      dt_ = integrator_(ictx);
+      try {
+        dt_ = integrator_(ictx);
+      } catch (...) {
+        if (error_placed_) throw;
+        rethrow_run_error(scene_.file, integrator_path_,
+                          when() + ", integrator " + integrator_name_);
+      }
       wrap_periodic();
       time_ += dt_;
       ++step_;
       s.min_dt = std::min(s.min_dt, dt_);
       s.max_dt = std::max(s.max_dt, dt_);
+      if (step_ == 1 && options.progress) report_first_step();
       run_phase(Phase::post_step, time_);
       guard();
       run_phase(Phase::observe, time_);
@@ -868,8 +1021,8 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
         last_progress_step = step_;
       }
     }
-  } catch (const SimulationError& e) {
-    s.status = std::string("failed: ") + e.what();
+  } catch (...) {
+    fail(std::current_exception());
   }
   s.wall_seconds = seconds_since(wall0);
   for (auto& f : probe_files_) f->flush();
@@ -896,10 +1049,11 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   s.stage_times.push_back({"output (core)", output_seconds});
   s.stage_times.push_back({"integration and other (" + integrator_name_ + ")",
                            std::max(0.0, s.wall_seconds - in_stages - output_seconds)});
-  spdlog::info("stage times over {} steps:", s.steps);
+  // The full table at debug level (and in summary.json); at info, the costliest three.
+  spdlog::debug("stage times over {} steps:", s.steps);
   for (const auto& st : s.stage_times)
-    spdlog::info("  {:>9.3f} s  {:5.1f} %  {}", st.seconds,
-                 100 * st.seconds / std::max(s.wall_seconds, 1e-12), st.name);
+    spdlog::debug("  {:>9.3f} s  {:5.1f} %  {}", st.seconds,
+                  100 * st.seconds / std::max(s.wall_seconds, 1e-12), st.name);
   // The same per phase, with the core's own parts (neighbour search, output, the rest).
   std::array<double, kPhaseCount> phase{};
   for (const auto& st : stages_) phase[static_cast<int>(st.stage.phase)] += st.seconds;
@@ -911,12 +1065,33 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   spdlog::info("phase times: {}", [&] {
     std::string t;
     for (const auto& p : s.phase_times)
-      t += fmt::format("{}{} {:.3f} s", t.empty() ? "" : ", ", p.name, p.seconds);
+      if (p.seconds > 0 || p.name == "neighbour search")
+        t += fmt::format("{}{} {:.3g} s", t.empty() ? "" : ", ", p.name, p.seconds);
+    return t;
+  }());
+  spdlog::info("costliest stages: {} (all stages: --log-level debug, or summary.json)", [&] {
+    auto sorted = s.stage_times;
+    std::sort(sorted.begin(), sorted.end(),
+              [](const StageTime& a, const StageTime& b) { return a.seconds > b.seconds; });
+    std::string t;
+    for (std::size_t k = 0; k < std::min<std::size_t>(3, sorted.size()); ++k)
+      t += fmt::format("{}{} {:.1f} %", k ? ", " : "", sorted[k].name,
+                       100 * sorted[k].seconds / std::max(s.wall_seconds, 1e-12));
     return t;
   }());
   for (const auto& f : summary_figures_) {
-    s.component_figures.push_back({f.component, f.name, f.value()});
-    spdlog::info("{}: {} = {}", f.component, f.name, s.component_figures.back().value);
+    double value = NAN;
+    try {
+      value = f.value();
+    } catch (...) {
+      try {
+        rethrow_run_error(scene_.file, f.path, "summary figure '" + f.name + "' of " + f.component);
+      } catch (...) {
+        fail(std::current_exception());
+      }
+    }
+    s.component_figures.push_back({f.component, f.name, value});
+    spdlog::info("{}: {} = {}", f.component, f.name, value);
   }
 
   if (options.write_output) {
@@ -960,7 +1135,7 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
     std::ofstream f(fs::path(out) / "summary.json");
     f << j.dump(2) << '\n';
   }
-  if (s.status != "completed") throw SimulationError(s.status.substr(8));
+  if (failure) std::rethrow_exception(failure);
   return s;
 }
 

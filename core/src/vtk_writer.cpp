@@ -52,7 +52,8 @@ std::string base64_encode(const std::uint8_t* data, std::size_t size) {
 }
 
 template <int D>
-void write_vtp_frame(const std::string& path, const ParticleStore<D>& p, double time) {
+void write_vtp_frame(const std::string& path, const ParticleStore<D>& p, double time,
+                     const std::vector<FrameField>& extra) {
   const std::size_t n = p.size();
   const std::string tmp = path + ".tmp";
   {
@@ -78,6 +79,16 @@ void write_vtp_frame(const std::string& path, const ParticleStore<D>& p, double 
     data_array(out, "UInt8", "kind", 1,
                std::vector<std::uint8_t>(p.kind().begin(), p.kind().end()));
     data_array(out, "UInt64", "id", 1, std::vector<std::uint64_t>(p.id().begin(), p.id().end()));
+    data_array(out, "UInt32", "group", 1,
+               std::vector<std::uint32_t>(p.group().begin(), p.group().end()));
+    for (const auto& f : extra) {
+      if (f.vector) {
+        data_array(out, "Float64", f.name.c_str(), 3, padded<D>(p.vector(VectorField{f.index})));
+      } else {
+        const auto v = p.scalar(ScalarField{f.index});
+        data_array(out, "Float64", f.name.c_str(), 1, std::vector<double>(v.begin(), v.end()));
+      }
+    }
     out << "      </PointData>\n      <Verts>\n";
     std::vector<std::int64_t> conn(n), offs(n);
     for (std::size_t i = 0; i < n; ++i)
@@ -105,7 +116,9 @@ void PvdCollection::add(double time, const std::string& relative_file) {
   std::filesystem::rename(tmp, path_);
 }
 
-template void write_vtp_frame<2>(const std::string&, const ParticleStore<2>&, double);
-template void write_vtp_frame<3>(const std::string&, const ParticleStore<3>&, double);
+template void write_vtp_frame<2>(const std::string&, const ParticleStore<2>&, double,
+                                 const std::vector<FrameField>&);
+template void write_vtp_frame<3>(const std::string&, const ParticleStore<3>&, double,
+                                 const std::vector<FrameField>&);
 
 }  // namespace flumen

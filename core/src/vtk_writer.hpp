@@ -10,11 +10,19 @@
 
 namespace flumen {
 
-// Writes particles as vertices with position, velocity, density, pressure, kind, id
-// (base64-encoded binary arrays). Writes to a temporary name and renames, so a
-// frame on disk is always complete.
+// A further column of the particle store written to the frames under its own name.
+struct FrameField {
+  std::string name;
+  bool vector = false;
+  int index = -1;  // ScalarField / VectorField index
+};
+
+// Writes particles as vertices with position, velocity, density, pressure, kind, id,
+// group and the `extra` fields (base64-encoded binary arrays). Writes to a temporary
+// name and renames, so a frame on disk is always complete.
 template <int D>
-void write_vtp_frame(const std::string& path, const ParticleStore<D>& particles, double time);
+void write_vtp_frame(const std::string& path, const ParticleStore<D>& particles, double time,
+                     const std::vector<FrameField>& extra = {});
 
 // A .pvd collection, rewritten in full after each frame so it is always valid.
 class PvdCollection {

@@ -22,11 +22,9 @@ class FrontProbe final : public Component<D> {
       : name_(p.string("name")),
         interval_(p.number("interval")),
         origin_(p.number("origin")),
-        axis_(static_cast<int>(p.integer("axis"))) {}
+        axis_(p.string("axis")[0] - 'x') {}
   void setup(SetupContext<D>& s) override {
-    if (axis_ >= D)
-      throw InputError("/axis: " + std::to_string(axis_) + " is not an axis of a " +
-                       std::to_string(D) + "D scene");
+    if (axis_ >= D) throw InputError("/axis: \"z\" is not an axis of a 2D scene");
     half_dp_ = 0.5 * s.constants().spacing;
     probe_ = s.add_probe_output(name_, {"x_front"});
     s.add_stage(
@@ -211,7 +209,7 @@ FLUMEN_PLUGIN(flumen_probes, registry) {
         number("interval", 0.001, "s", "simulated time between samples", 0, 1e9),
         number("origin", 0, "m",
                "coordinate the front is measured from (inner face of the back wall)"),
-        integer("axis", 0, "axis along which the front advances (0 = x)", 0, 2)}});
+        choice("axis", "x", {"x", "y", "z"}, "axis along which the front advances")}});
   registry.add_component<PressureProbe>(
       {"probe.pressure",
        "probe",

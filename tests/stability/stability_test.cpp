@@ -210,39 +210,13 @@ INSTANTIATE_TEST_SUITE_P(Stability, TensileInstability,
                                                        "correction.artificial_stress", 0.0, 0.05}),
                          [](const auto& info) { return std::string(info.param.name); });
 
-// Decodes the base64 payload of each DataArray of a VTK frame and returns its byte count
-// header values (the writer's UInt32 size header), or an empty vector if malformed.
+// The byte count of each DataArray of a VTK frame (its UInt32 size header), or an empty
+// vector if any array is malformed or shorter than its header says.
 std::vector<std::uint32_t> frame_array_sizes(const std::string& vtp) {
-  auto value = [](char ch) -> int {
-    if (ch >= 'A' && ch <= 'Z') return ch - 'A';
-    if (ch >= 'a' && ch <= 'z') return ch - 'a' + 26;
-    if (ch >= '0' && ch <= '9') return ch - '0' + 52;
-    if (ch == '+') return 62;
-    if (ch == '/') return 63;
-    return -1;
-  };
   std::vector<std::uint32_t> sizes;
-  for (std::size_t pos = vtp.find("format=\"binary\">"); pos != std::string::npos;
-       pos = vtp.find("format=\"binary\">", pos + 1)) {
-    std::size_t a = vtp.find_first_not_of(" \n", pos + 16), b = vtp.find('<', a);
-    std::string text = vtp.substr(a, b - a);
-    while (!text.empty() && (text.back() == ' ' || text.back() == '\n')) text.pop_back();
-    std::vector<unsigned char> bytes;
-    unsigned buffer = 0;
-    int bits = 0;
-    for (char ch : text) {
-      if (ch == '=') break;
-      const int v = value(ch);
-      if (v < 0) return {};
-      buffer = (buffer << 6) | unsigned(v);
-      bits += 6;
-      if (bits >= 8) bits -= 8, bytes.push_back((buffer >> bits) & 0xff);
-    }
-    if (bytes.size() < 4) return {};
-    std::uint32_t header = 0;
-    for (int k = 3; k >= 0; --k) header = (header << 8) | bytes[k];
-    if (bytes.size() != 4 + header) return {};
-    sizes.push_back(header);
+  for (const auto& array : test::frame_arrays(vtp)) {
+    if (!array.complete) return {};
+    sizes.push_back(static_cast<std::uint32_t>(array.bytes.size()));
   }
   return sizes;
 }
