@@ -3,17 +3,23 @@ configure_file(include/flumen/version.hpp.in "${PROJECT_BINARY_DIR}/include/flum
 
 add_library(flumen_core SHARED
   src/cell_linked_list.cpp
+  src/component_blocks.cpp
   src/geometry.cpp
   src/wall_surfaces.cpp
   src/stl_mesh.cpp
   src/log.cpp
   src/parameters.cpp
   src/particle_store.cpp
+  src/particle_state.cpp
   src/plugin_catalog.cpp
   src/plugin_errors.cpp
   src/registry.cpp
+  src/run_report.cpp
   src/scene.cpp
+  src/scene_constants.cpp
   src/simulation.cpp
+  src/stage_planner.cpp
+  src/time_loop.cpp
   src/vtk_writer.cpp)
 add_library(flumen::core ALIAS flumen_core)
 set_target_properties(flumen_core PROPERTIES EXPORT_NAME core OUTPUT_NAME flumen_core

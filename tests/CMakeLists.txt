@@ -43,6 +43,7 @@ flumen_test(unit_tests unit
   unit/semi_analytic_test.cpp
   unit/wall_object_motion_test.cpp
   unit/interpolation_test.cpp
+  unit/stage_planner_test.cpp
   ${PROJECT_SOURCE_DIR}/plugins/corrections/kernel_gradient_correction.cpp
   ${PROJECT_SOURCE_DIR}/plugins/boundaries/wall_object_motion.cpp
   ${PROJECT_SOURCE_DIR}/plugins/boundaries/semi_analytic_wendland2d.cpp
@@ -54,6 +55,8 @@ flumen_add_plugin(flumen_test_throwing SOURCES plugins/throwing_plugin.cpp
 flumen_test(cli_tests unit unit/cli_errors_test.cpp unit/cli_commands_test.cpp unit/geometry_test.cpp
   unit/plugin_errors_test.cpp unit/output_fields_test.cpp)
 add_dependencies(cli_tests flumen_test_wrong_abi flumen_test_throwing)
+# The planner's header is the core's own (not installed): the unit test reaches into core/src.
+target_include_directories(unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 flumen_test(regression_tests regression regression/dambreak2d_test.cpp regression/still_water_test.cpp regression/piston_test.cpp
   regression/dambreak_buchner_test.cpp regression/still_water3d_test.cpp regression/viscous_flow_test.cpp
   regression/momentum_conservation_test.cpp regression/taylor_green_test.cpp

@@ -1,0 +1,46 @@
+// Resolving a scene's component blocks against the plugin catalog.
+#include "component_blocks.hpp"
+
+#include "flumen/error.hpp"
+
+namespace flumen {
+
+ResolvedComponent resolve_component(const Scene& scene, const nlohmann::json& block,
+                                    const std::string& path, const std::string& kind,
+                                    const PluginCatalog& catalog) {
+  if (!block.is_object() || !block.contains("type") || !block.at("type").is_string())
+    throw InputError(
+        scene_error(scene.file, path,
+                    "expected an object with a \"type\" naming a " +
+                        (kind.empty() ? std::string("component") : kind + " component")));
+  ResolvedComponent c;
+  c.path = path;
+  c.name = block.at("type").get<std::string>();
+  c.entry = catalog.find(c.name);
+  if (!c.entry)
+    throw InputError(
+        scene_error(scene.file, path + "/type", catalog.unknown_message(c.name, kind)));
+  const std::string& k = c.entry->info.kind;
+  if (!kind.empty() && k != kind)
+    throw InputError(scene_error(scene.file, path + "/type",
+                                 "'" + c.name + "' is a " + k + " component, expected a " + kind));
+  if (kind.empty() && (k == "kernel" || k == "eos" || k == "integrator" || k == "probe"))
+    throw InputError(scene_error(scene.file, path + "/type",
+                                 "'" + c.name + "' is a " + k + " component: name it under /" +
+                                     (k == "probe" ? std::string("probes") : k)));
+  // "enabled": false keeps a component in the scene, validated, but neither loads its
+  // library nor runs it (components and probes only).
+  if (block.contains("enabled")) {
+    if (!block.at("enabled").is_boolean())
+      throw InputError(scene_error(scene.file, path + "/enabled", "expected true or false"));
+    if (kind == "kernel" || kind == "eos" || kind == "integrator")
+      throw InputError(scene_error(scene.file, path + "/enabled",
+                                   "the " + kind + " cannot be disabled; name another one"));
+    c.enabled = block.at("enabled").get<bool>();
+  }
+  c.params = validate_parameters(c.entry->info.schema, block, scene.file, path, c.name,
+                                 scene.dimension, {"type", "enabled"});
+  return c;
+}
+
+}  // namespace flumen

@@ -1,0 +1,50 @@
+// Whole-state checks and figures of the particles: guards, conservation sums, hashes.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "flumen/equation_of_state.hpp"
+#include "flumen/particle_store.hpp"
+#include "flumen/simulation.hpp"
+#include "flumen/types.hpp"
+
+namespace flumen {
+
+// "(x, y[, z])" with six significant digits.
+template <int D>
+std::string format_vec(const Vec<D>& v);
+
+// The box the fluid must stay in, and the periodic axes (period[k] > 0) it wraps across.
+template <int D>
+struct DomainBox {
+  Vec<D> lo, hi;
+  std::array<double, 3> period{0, 0, 0};
+};
+
+// Throws SimulationError naming `when`, the particle id and the field of the first
+// particle (in store order) with a non-finite density or pressure, or (fluid only) a
+// non-finite position or velocity or a position outside the domain.
+template <int D>
+void check_particles(const ParticleStore<D>& particles, const DomainBox<D>& domain,
+                     const std::string& when, double dt);
+
+// Sum of the fluid particles' masses (kg; per metre of span in 2D).
+template <int D>
+double fluid_mass(const ParticleStore<D>& particles);
+
+// E = sum over fluid of m (|u|^2/2 - g.x + e(rho)) (docs/physics/conservation.md).
+template <int D>
+double fluid_energy(const ParticleStore<D>& particles, const Vec<D>& gravity,
+                    const EquationOfState& eos);
+
+// FNV-1a of id, position, velocity and density in id order: equal for any thread count.
+template <int D>
+std::uint64_t state_hash(const ParticleStore<D>& particles);
+
+// The particle state in id order, vectors padded to 3 components.
+template <int D>
+ParticleSnapshot particle_snapshot(const ParticleStore<D>& particles, double time);
+
+}  // namespace flumen

@@ -1,0 +1,65 @@
+// Scene constants and the domain box from the core's scene sections.
+#include "scene_constants.hpp"
+
+#include <cmath>
+
+#include "flumen/error.hpp"
+#include "flumen/scene.hpp"
+
+namespace flumen {
+
+template <int D>
+SceneConstants read_scene_constants(const std::string& file, const Parameters& fluid,
+                                    const Parameters& disc, double fluid_height) {
+  SceneConstants c;
+  c.dimension = D;
+  c.spacing = disc.number("spacing");
+  c.smoothing_length = disc.number("smoothing_ratio") * c.spacing;
+  c.density = fluid.number("density");
+  const auto& g = fluid.vector("gravity");
+  if (g.empty()) {
+    c.gravity = {0, 0, 0};
+    c.gravity[D - 1] = -9.81;
+  } else {
+    if (static_cast<int>(g.size()) != D)
+      throw InputError(
+          scene_error(file, "/fluid/gravity", "expected " + std::to_string(D) + " numbers"));
+    for (int k = 0; k < D; ++k) c.gravity[k] = g[k];
+  }
+  c.fluid_height = fluid_height;
+  const double gnorm = std::sqrt(c.gravity[0] * c.gravity[0] + c.gravity[1] * c.gravity[1] +
+                                 c.gravity[2] * c.gravity[2]);
+  c.expected_speed = fluid.number("expected_speed") > 0 ? fluid.number("expected_speed")
+                                                        : std::sqrt(2 * gnorm * c.fluid_height);
+  return c;
+}
+
+template <int D>
+DomainBox<D> read_domain(const std::string& file, const Parameters& domain) {
+  DomainBox<D> box;
+  for (int k = 0; k < D; ++k) {
+    box.lo[k] = domain.vector("min")[k];
+    box.hi[k] = domain.vector("max")[k];
+    if (!(box.hi[k] > box.lo[k]))
+      throw InputError(scene_error(file, "/domain/max", "max must exceed min along every axis"));
+  }
+  for (char axis : domain.string("periodic")) {
+    const int k = axis == 'x' ? 0 : axis == 'y' ? 1 : axis == 'z' ? 2 : 3;
+    if (k >= D || box.period[k] > 0)
+      throw InputError(scene_error(file, "/domain/periodic",
+                                   std::string("'") + axis + "' is not an axis of a " +
+                                       std::to_string(D) + "D scene, or repeats; use letters of " +
+                                       (D == 2 ? "\"xy\"" : "\"xyz\"")));
+    box.period[k] = box.hi[k] - box.lo[k];
+  }
+  return box;
+}
+
+template SceneConstants read_scene_constants<2>(const std::string&, const Parameters&,
+                                                const Parameters&, double);
+template SceneConstants read_scene_constants<3>(const std::string&, const Parameters&,
+                                                const Parameters&, double);
+template DomainBox<2> read_domain<2>(const std::string&, const Parameters&);
+template DomainBox<3> read_domain<3>(const std::string&, const Parameters&);
+
+}  // namespace flumen

@@ -1,0 +1,115 @@
+// The run of a scene: the one class behind Simulation, private to the core. Its members
+// are defined by purpose: construction, wiring and plan in simulation.cpp, the time loop
+// in time_loop.cpp.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "component_blocks.hpp"
+#include "flumen/cell_linked_list.hpp"
+#include "flumen/component.hpp"
+#include "flumen/registry.hpp"
+#include "flumen/simulation.hpp"
+#include "particle_state.hpp"
+#include "vtk_writer.hpp"
+
+namespace flumen {
+
+template <int D>
+class SimulationImpl final : public Simulation {
+ public:
+  SimulationImpl(const Scene& scene, const PluginCatalog& catalog);
+  Plan plan() const override;
+  RunSummary run(const RunOptions& options) override;
+  std::uint64_t state_hash() const override { return flumen::state_hash(particles_); }
+  ParticleSnapshot snapshot() const override { return particle_snapshot(particles_, time_); }
+
+ private:
+  struct StageEntry {
+    Stage<D> stage;
+    std::string component;
+    double seconds = 0;
+    std::string path;  // JSON pointer of the component's block ("" for the core)
+  };
+  class Setup;
+
+  const RegistryEntry& load(const ResolvedComponent& c, const PluginCatalog& catalog);
+  void order_stages();
+  void choose_frame_fields();
+  void report_start(const std::string& out, bool writes, long max_steps);
+  // After the first step: its dt and the number of steps it suggests.
+  void report_first_step() const;
+  void run_phase(Phase phase, double time);
+  void evaluate_rates(double time);
+  // Brings positions along periodic axes back into [min, max).
+  void wrap_periodic();
+  double time_step_limit();
+  // The guard after every step: non-finite state or fluid outside the domain.
+  void guard() const {
+    check_particles(particles_, {domain_lo_, domain_hi_, constants_.period}, when(), dt_);
+  }
+  double total_mass() const { return fluid_mass(particles_); }
+  double total_energy() const {
+    return fluid_energy(particles_, constants_.gravity_vector<D>(), *eos_);
+  }
+  StepContext<D> step_context(double time);
+
+  // Libraries first: destroyed after every object they created.
+  std::vector<std::shared_ptr<LoadedLibrary>> libraries_;
+  std::vector<std::pair<std::string, std::string>> component_libraries_;
+  Scene scene_;
+  SceneConstants constants_;
+  std::unique_ptr<Kernel> kernel_;
+  std::unique_ptr<EquationOfState> eos_;
+  std::vector<std::unique_ptr<Component<D>>> components_;
+  ParticleStore<D> particles_;
+  CellLinkedList<D> cells_;
+  NeighbourList neighbours_;
+  std::vector<StageEntry> stages_;
+  std::array<std::vector<std::size_t>, kPhaseCount> phase_stages_;
+  struct LimitEntry {
+    std::string name, path;
+    TimeStepLimit<D> limit;
+  };
+  std::vector<LimitEntry> limits_;
+  IntegratorFunction<D> integrator_;
+  std::string integrator_name_, integrator_path_;
+  // Set once an exception from plugin code has been given its place (stage, step), so
+  // that an enclosing call (the integrator around a stage) does not place it again.
+  bool error_placed_ = false;
+  // "step 12 (t = 0.0105 s)": the place of a run error in time.
+  std::string when() const;
+  std::vector<std::pair<std::string, std::vector<std::string>>> probe_outputs_;
+  struct SummaryFigure {
+    std::string component, name, path;
+    std::function<double()> value;
+  };
+  std::vector<SummaryFigure> summary_figures_;
+  std::vector<std::unique_ptr<std::ofstream>> probe_files_;
+  std::vector<FrameField> frame_fields_;  // /output/fields
+
+  std::vector<std::string> object_names_;
+  std::vector<WallSurface<D>> wall_surfaces_;
+  bool wall_state_claimed_ = false;
+  std::string wall_state_owner_;
+  Vec<D> domain_lo_, domain_hi_;
+  double end_time_ = 0, frame_interval_ = 0, progress_interval_ = 2;
+  long max_steps_ = 0, reorder_interval_ = 1;
+  bool write_probes_ = true;
+  double time_ = 0, dt_ = 0, neighbour_seconds_ = 0;
+  long step_ = 0;
+  // Verlet list: positions at the last build, skin (m), and whether indices changed.
+  std::vector<Vec<D>> reference_positions_;
+  double skin_ = 0;
+  bool list_stale_ = true;
+  long list_builds_ = 0;
+  bool list_outdated() const;
+};
+
+}  // namespace flumen

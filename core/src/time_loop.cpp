@@ -1,0 +1,386 @@
+// The time loop of a run: rate evaluations, the step, guards, frames, the report.
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "flumen/error.hpp"
+#include "flumen/parallel.hpp"
+#include "plugin_errors.hpp"
+#include "run_report.hpp"
+#include "simulation_impl.hpp"
+
+namespace flumen {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  const long t = std::lround(s);
+  std::ostringstream os;
+  if (t >= 3600) os << t / 3600 << "h";
+  if (t >= 60) os << (t / 60) % 60 << "m";
+  os << t % 60 << "s";
+  return os.str();
+}
+
+}  // namespace
+
+template <int D>
+StepContext<D> SimulationImpl<D>::step_context(double time) {
+  StepContext<D> c{particles_, neighbours_, cells_, constants_, *kernel_,
+                   *eos_,      time,        dt_,    step_,      {}};
+  c.write_probe = [this](int probe, std::span<const double> values) {
+    if (!write_probes_ || probe < 0 || probe >= static_cast<int>(probe_files_.size()) ||
+        !probe_files_[probe])
+      return;
+    auto& out = *probe_files_[probe];
+    out << time_;
+    for (double v : values) out << ',' << v;
+    out << '\n';
+  };
+  return c;
+}
+
+template <int D>
+void SimulationImpl<D>::run_phase(Phase phase, double time) {
+  auto ctx = step_context(time);
+  for (std::size_t k : phase_stages_[static_cast<int>(phase)]) {
+    auto& entry = stages_[k];
+    const auto t0 = Clock::now();
+    try {
+      entry.stage.run(ctx);
+    } catch (...) {
+      error_placed_ = true;
+      rethrow_run_error(scene_.file, entry.path,
+                        when() + ", stage '" + entry.stage.name + "' of " + entry.component + " (" +
+                            to_string(phase) + ")");
+    }
+    entry.seconds += seconds_since(t0);
+  }
+}
+
+template <int D>
+void SimulationImpl<D>::report_start(const std::string& out, bool writes, long max_steps) {
+  // One block before the first step: what is being simulated, how finely, how long it
+  // will take in steps, and where the results go.
+  std::size_t fluid = 0;
+  for (std::size_t i = 0; i < particles_.size(); ++i) fluid += particles_.kind()[i] == kFluid;
+  spdlog::info("scene {} ({}, {}D): {} particles, {} fluid and {} wall, in {} objects", scene_.name,
+               scene_.file, D, particles_.size(), fluid, particles_.size() - fluid,
+               object_names_.size());
+  spdlog::info(
+      "dp = {:.4g} m, h = {:.4g} m, support {:.4g} m, c0 = {:.4g} m/s, end time {:.4g} s{}",
+      constants_.spacing, constants_.smoothing_length, constants_.support_radius,
+      eos_->reference_sound_speed(), end_time_,
+      max_steps > 0 ? fmt::format(" or {} steps", max_steps) : std::string());
+  if (!writes) return;
+  std::string probes;
+  if (write_probes_)
+    for (const auto& [name, columns] : probe_outputs_)
+      probes += (probes.empty() ? "" : ", ") + name;
+  spdlog::info("output: {}/ ({}; probes: {})", out,
+               frame_interval_ > 0 ? fmt::format("a frame every {:.4g} s", frame_interval_)
+                                   : std::string("no frames"),
+               probes.empty() ? std::string("none") : probes);
+}
+
+template <int D>
+void SimulationImpl<D>::report_first_step() const {
+  const double steps = dt_ > 0 ? (end_time_ - time_) / dt_ : 0;
+  spdlog::info("first dt = {:.3e} s: about {:.0f} more steps at this dt", dt_, steps);
+}
+
+template <int D>
+std::string SimulationImpl<D>::when() const {
+  std::ostringstream os;
+  os.precision(6);
+  os << "step " << step_ << " (t = " << time_ << " s)";
+  return os.str();
+}
+
+template <int D>
+bool SimulationImpl<D>::list_outdated() const {
+  if (list_stale_ || skin_ <= 0) return true;
+  // Rebuild once some particle has moved half the skin: no pair can then have
+  // crossed into the support unseen (Verlet 1967).
+  const auto x = particles_.position();
+  const double limit = 0.25 * skin_ * skin_;
+  const double d2 = reduce_max(
+      x.size(), 0.0, [&](std::size_t i) { return (x[i] - reference_positions_[i]).squaredNorm(); });
+  return d2 > limit;
+}
+
+template <int D>
+void SimulationImpl<D>::wrap_periodic() {
+  if (!constants_.periodic()) return;
+  auto x = particles_.position();
+  for_each_particle(x.size(), [&](std::size_t i) {
+    for (int k = 0; k < D; ++k) {
+      const double L = constants_.period[k];
+      if (L == 0 || !std::isfinite(x[i][k])) continue;
+      if (x[i][k] < domain_lo_[k] || x[i][k] >= domain_hi_[k]) {
+        x[i][k] = domain_lo_[k] + std::fmod(x[i][k] - domain_lo_[k], L);
+        if (x[i][k] < domain_lo_[k]) x[i][k] += L;
+        if (x[i][k] >= domain_hi_[k]) x[i][k] -= L;  // fmod round-off at the edge
+      }
+    }
+  });
+}
+
+template <int D>
+void SimulationImpl<D>::evaluate_rates(double time) {
+  run_phase(Phase::boundary_motion, time);
+  const auto t0 = Clock::now();
+  wrap_periodic();
+  const auto x = particles_.position();
+  if (list_outdated()) {
+    cells_.build(x);
+    cells_.find_neighbours(x, constants_.support_radius + skin_, *kernel_,
+                           constants_.smoothing_length, neighbours_, particles_.kind());
+    reference_positions_.assign(x.begin(), x.end());
+    list_stale_ = false;
+    ++list_builds_;
+  } else {
+    CellLinkedList<D>::refresh_pairs(x, *kernel_, constants_.smoothing_length, neighbours_);
+  }
+  neighbour_seconds_ += seconds_since(t0);
+  run_phase(Phase::state, time);
+  run_phase(Phase::rates, time);
+  run_phase(Phase::coupling, time);
+}
+
+template <int D>
+double SimulationImpl<D>::time_step_limit() {
+  // Monaghan & Kos (1999) as in DualSPHysics DtVariable: force condition sqrt(h/|a|)
+  // and acoustic condition h / max(c0, 10 v_max); components add their own limits.
+  const double h = constants_.smoothing_length;
+  auto a = particles_.acceleration();
+  auto u = particles_.velocity();
+  auto kind = particles_.kind();
+  const double amax = reduce_max(
+      a.size(), 0.0, [&](std::size_t i) { return kind[i] == kFluid ? a[i].norm() : 0.0; });
+  const double vmax = reduce_max(
+      u.size(), 0.0, [&](std::size_t i) { return kind[i] == kFluid ? u[i].norm() : 0.0; });
+  double dt = h / std::max(eos_->reference_sound_speed(), 10 * vmax);
+  if (amax > 0) dt = std::min(dt, std::sqrt(h / amax));
+  for (const auto& l : limits_) {
+    try {
+      dt = std::min(dt, l.limit(particles_));
+    } catch (...) {
+      error_placed_ = true;
+      rethrow_run_error(scene_.file, l.path, when() + ", time-step limit " + l.name);
+    }
+  }
+  return dt;
+}
+
+template <int D>
+RunSummary SimulationImpl<D>::run(const RunOptions& options) {
+  namespace fs = std::filesystem;
+  RunSummary s;
+  const long max_steps = options.max_steps > 0 ? options.max_steps : max_steps_;
+  const std::string out = options.out_dir.empty() ? "results/" + scene_.name : options.out_dir;
+  s.out_dir = out;
+  std::unique_ptr<PvdCollection> pvd;
+  long frame = 0;
+  if (options.write_output) {
+    std::error_code ec;
+    fs::create_directories(fs::path(out) / "frames", ec);
+    if (write_probes_ && !probe_outputs_.empty())
+      fs::create_directories(fs::path(out) / "probes", ec);
+    if (ec) throw InputError(out + ": cannot create output directory: " + ec.message());
+    if (write_probes_)
+      for (const auto& [name, columns] : probe_outputs_) {
+        auto f = std::make_unique<std::ofstream>(fs::path(out) / "probes" / (name + ".csv"));
+        f->precision(10);
+        *f << "t";
+        for (const auto& c : columns) *f << ',' << c;
+        *f << '\n';
+        probe_files_.push_back(std::move(f));
+      }
+    if (frame_interval_ > 0)
+      pvd = std::make_unique<PvdCollection>((fs::path(out) / "particles.pvd").string());
+  }
+  double output_seconds = 0;
+  auto write_frame = [&]() {
+    if (!pvd) return;
+    const auto t0 = Clock::now();
+    char name[64];
+    std::snprintf(name, sizeof name, "frame_%06ld.vtp", frame++);
+    write_vtp_frame<D>((fs::path(out) / "frames" / name).string(), particles_, time_,
+                       frame_fields_);
+    pvd->add(time_, std::string("frames/") + name);
+    output_seconds += seconds_since(t0);
+  };
+
+  IntegratorContext<D> ictx{particles_, constants_, 0.0, 0, {}, {}};
+  ictx.evaluate_rates = [this](double t) { evaluate_rates(t); };
+  ictx.time_step = [this]() { return time_step_limit(); };
+
+  s.min_dt = INFINITY;
+  double next_frame = frame_interval_;
+  auto wall0 = Clock::now();
+  auto last_progress = wall0;
+  long last_progress_step = 0;
+  // Any exception (a guard, or plugin code already given its place) stops the run;
+  // what was written stays, summary.json records the failure, then it is rethrown.
+  std::exception_ptr failure;
+  auto fail = [&](std::exception_ptr e) {
+    if (failure) return;
+    failure = e;
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::exception& x) {
+      s.status = std::string("failed: ") + x.what();
+    } catch (...) {
+      s.status = "failed: unknown exception";
+    }
+  };
+  try {
+    // Initial state: pressure from the EOS (and any boundary state) before frame 0.
+    cells_.build(particles_.position());
+    particles_.permute(cells_.order());
+    list_stale_ = true;
+    evaluate_rates(time_);
+    run_phase(Phase::observe, time_);
+    if (options.progress) report_start(out, options.write_output, max_steps);
+    write_frame();
+    s.mass_start = total_mass();
+    s.energy_start = total_energy();
+    // Stage times count the time loop only, not the initial evaluation.
+    for (auto& st : stages_) st.seconds = 0;
+    neighbour_seconds_ = 0;
+    list_builds_ = 0;
+    wall0 = last_progress = Clock::now();
+    while (time_ < end_time_ * (1 - 1e-12) && (max_steps == 0 || step_ < max_steps)) {
+      if (step_ % reorder_interval_ == 0 && list_outdated()) {
+        // Reorder by cell only when the neighbour list must be rebuilt anyway.
+        const auto t0 = Clock::now();
+        cells_.build(particles_.position());
+        particles_.permute(cells_.order());
+        list_stale_ = true;
+        neighbour_seconds_ += seconds_since(t0);
+      }
+      ictx.time = time_;
+      ictx.step = step_;
+      try {
+        dt_ = integrator_(ictx);
+      } catch (...) {
+        if (error_placed_) throw;
+        rethrow_run_error(scene_.file, integrator_path_,
+                          when() + ", integrator " + integrator_name_);
+      }
+      wrap_periodic();
+      time_ += dt_;
+      ++step_;
+      s.min_dt = std::min(s.min_dt, dt_);
+      s.max_dt = std::max(s.max_dt, dt_);
+      if (step_ == 1 && options.progress) report_first_step();
+      run_phase(Phase::post_step, time_);
+      guard();
+      run_phase(Phase::observe, time_);
+      if (frame_interval_ > 0 && time_ >= next_frame * (1 - 1e-9)) {
+        write_frame();
+        while (next_frame <= time_ * (1 + 1e-9)) next_frame += frame_interval_;
+      }
+      if (options.progress && seconds_since(last_progress) >= progress_interval_) {
+        const double el = seconds_since(last_progress);
+        const double rate = (step_ - last_progress_step) / el;
+        const double sim_rate = dt_ * rate;
+        spdlog::info("t = {:.5f} / {:.5f} s, dt = {:.3e} s, step {}, {:.0f} steps/s, ETA {}", time_,
+                     end_time_, dt_, step_, rate, format_duration((end_time_ - time_) / sim_rate));
+        last_progress = Clock::now();
+        last_progress_step = step_;
+      }
+    }
+  } catch (...) {
+    fail(std::current_exception());
+  }
+  s.wall_seconds = seconds_since(wall0);
+  for (auto& f : probe_files_) f->flush();
+  s.steps = step_;
+  s.end_time = time_;
+  s.particles = particles_.size();
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    s.fluid_particles += particles_.kind()[i] == kFluid;
+  s.particle_steps_per_second =
+      s.wall_seconds > 0 ? s.particles * double(s.steps) / s.wall_seconds : 0;
+  s.neighbours_per_particle =
+      particles_.size() ? double(neighbours_.pair_count()) / particles_.size() : 0;
+  s.mass_end = total_mass();
+  s.energy_end = total_energy();
+  s.state_hash = state_hash();
+  s.neighbour_list_builds = list_builds_;
+  s.stage_times.push_back({"neighbours (core)", neighbour_seconds_});
+  double in_stages = neighbour_seconds_;
+  for (const auto& st : stages_) {
+    s.stage_times.push_back(
+        {st.stage.name + " (" + st.component + ", " + to_string(st.stage.phase) + ")", st.seconds});
+    in_stages += st.seconds;
+  }
+  s.stage_times.push_back({"output (core)", output_seconds});
+  s.stage_times.push_back({"integration and other (" + integrator_name_ + ")",
+                           std::max(0.0, s.wall_seconds - in_stages - output_seconds)});
+  // The same per phase, with the core's own parts (neighbour search, output, the rest).
+  std::array<double, kPhaseCount> phase{};
+  for (const auto& st : stages_) phase[static_cast<int>(st.stage.phase)] += st.seconds;
+  s.phase_times.push_back({"neighbour search", neighbour_seconds_});
+  for (int k = 0; k < kPhaseCount; ++k)
+    s.phase_times.push_back({to_string(static_cast<Phase>(k)), phase[k]});
+  s.phase_times.push_back({"output", output_seconds});
+  s.phase_times.push_back({"integration and other", s.stage_times.back().seconds});
+  log_run_times(s);
+  for (const auto& f : summary_figures_) {
+    double value = NAN;
+    try {
+      value = f.value();
+    } catch (...) {
+      try {
+        rethrow_run_error(scene_.file, f.path, "summary figure '" + f.name + "' of " + f.component);
+      } catch (...) {
+        fail(std::current_exception());
+      }
+    }
+    s.component_figures.push_back({f.component, f.name, value});
+    spdlog::info("{}: {} = {}", f.component, f.name, value);
+  }
+
+  if (options.write_output) {
+    RunDescription d{scene_.file,
+                     scene_.name,
+                     D,
+                     component_libraries_,
+                     {},
+                     constants_,
+                     eos_->reference_sound_speed()};
+    for (const auto& l : libraries_) d.libraries.push_back(l->path);
+    write_summary_json((fs::path(out) / "summary.json").string(), s, d);
+  }
+  if (failure) std::rethrow_exception(failure);
+  return s;
+}
+
+// The members defined here, for both dimensions (the others: simulation.cpp).
+#define FLUMEN_TIME_LOOP(D)                                                      \
+  template StepContext<D> SimulationImpl<D>::step_context(double);               \
+  template void SimulationImpl<D>::run_phase(Phase, double);                     \
+  template void SimulationImpl<D>::report_start(const std::string&, bool, long); \
+  template void SimulationImpl<D>::report_first_step() const;                    \
+  template std::string SimulationImpl<D>::when() const;                          \
+  template bool SimulationImpl<D>::list_outdated() const;                        \
+  template void SimulationImpl<D>::wrap_periodic();                              \
+  template void SimulationImpl<D>::evaluate_rates(double);                       \
+  template double SimulationImpl<D>::time_step_limit();                          \
+  template RunSummary SimulationImpl<D>::run(const RunOptions&);
+FLUMEN_TIME_LOOP(2)
+FLUMEN_TIME_LOOP(3)
+
+}  // namespace flumen
