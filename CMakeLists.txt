@@ -40,14 +40,15 @@ if(FLUMEN_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# Installed CMake package: find_package(flumen) gives flumen::core, flumen::flumen
-# and the flumen_add_plugin() function for out-of-tree plugins.
+# Installed CMake package: find_package(flumen 0.1) gives flumen::sdk, flumen::flumen
+# and the flumen_add_plugin() function for out-of-tree plugins. While the version is 0.x
+# a minor version may change the plugin interface: any 0.1.z satisfies 0.1.
 include(CMakePackageConfigHelpers)
 install(EXPORT flumenTargets NAMESPACE flumen:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flumen)
 configure_package_config_file(cmake/flumenConfig.cmake.in
   "${PROJECT_BINARY_DIR}/flumenConfig.cmake"
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flumen)
 write_basic_package_version_file("${PROJECT_BINARY_DIR}/flumenConfigVersion.cmake"
-  COMPATIBILITY ExactVersion)
+  COMPATIBILITY SameMinorVersion)
 install(FILES "${PROJECT_BINARY_DIR}/flumenConfig.cmake" "${PROJECT_BINARY_DIR}/flumenConfigVersion.cmake"
   cmake/FlumenPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flumen)

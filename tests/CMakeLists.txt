@@ -24,7 +24,7 @@ endfunction()
 
 # Plugins used only by tests: a wrong ABI number, and a manifest whose library is missing.
 add_library(flumen_test_wrong_abi MODULE plugins/wrong_abi_plugin.cpp)
-target_link_libraries(flumen_test_wrong_abi PRIVATE flumen::core)
+target_link_libraries(flumen_test_wrong_abi PRIVATE flumen::sdk)
 target_compile_definitions(flumen_test_wrong_abi PRIVATE FLUMEN_PLUGIN_ABI=999)
 set_target_properties(flumen_test_wrong_abi PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)

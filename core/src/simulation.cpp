@@ -27,23 +27,6 @@
 
 namespace flumen {
 
-const char* to_string(Phase phase) {
-  switch (phase) {
-    case Phase::boundary_motion:
-      return "boundary_motion";
-    case Phase::state:
-      return "state";
-    case Phase::rates:
-      return "rates";
-    case Phase::coupling:
-      return "coupling";
-    case Phase::post_step:
-      return "post_step";
-    case Phase::observe:
-      return "observe";
-  }
-  return "?";
-}
 
 using nlohmann::json;
 

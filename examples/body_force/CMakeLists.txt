@@ -4,5 +4,5 @@
 cmake_minimum_required(VERSION 3.25)
 project(flumen_example_body_force LANGUAGES CXX)
 
-find_package(flumen REQUIRED)
+find_package(flumen 0.1 REQUIRED)
 flumen_add_plugin(flumen_example_body_force SOURCES constant_body_force.cpp)

@@ -1,6 +1,10 @@
-# Installs flumen to a temporary prefix, builds examples/body_force against it with
-# find_package(flumen), loads the plugin from a scene and checks its physical effect:
-# one particle under a = (2, 0) m/s^2 and no gravity moves x(t) = x0 + a t^2 / 2.
+# Installs flumen to a temporary prefix and builds the two examples against it with
+# find_package(flumen 0.1), each from its own folder as a plugin author would:
+#  - examples/body_force (a stage component), Release: one particle under a = (2, 0)
+#    m/s^2 and no gravity moves x(t) = x0 + a t^2 / 2;
+#  - examples/kinetic_energy_probe (a probe), with no build type (the helper must then
+#    build it optimised): a particle falling from rest has |u| = g t, K = m (g t)^2 / 2.
+# Also checks that the installed headers are the SDK's only.
 set(prefix "${WORK_DIR}/prefix")
 file(REMOVE_RECURSE "${WORK_DIR}")
 function(run)
@@ -11,6 +15,26 @@ function(run)
   set(last_output "${out}${err}" PARENT_SCOPE)
 endfunction()
 run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
+foreach(engine_header scene.hpp simulation.hpp plugin_catalog.hpp)
+  if(EXISTS "${prefix}/include/flumen/${engine_header}")
+    message(FATAL_ERROR "engine header ${engine_header} is installed with the plugin SDK")
+  endif()
+endforeach()
+if(NOT EXISTS "${prefix}/include/flumen/registry.hpp")
+  message(FATAL_ERROR "the SDK header registry.hpp is not installed")
+endif()
+
+# "1.25" (plain decimal) -> 1250000000 in out (units of 1e-9), for integer comparisons.
+function(decimal_to_nano text out)
+  if(NOT text MATCHES "^([0-9]+)(\\.([0-9]*))?$")
+    message(FATAL_ERROR "'${text}' is not a plain decimal number")
+  endif()
+  set(whole "${CMAKE_MATCH_1}")
+  string(SUBSTRING "${CMAKE_MATCH_3}000000000" 0 9 frac)
+  string(REGEX REPLACE "^0+([0-9])" "\\1" frac "${frac}")
+  math(EXPR value "${whole} * 1000000000 + ${frac}")
+  set(${out} ${value} PARENT_SCOPE)
+endfunction()
 run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/body_force" -B "${WORK_DIR}/build"
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
 run(${CMAKE_COMMAND} --build "${WORK_DIR}/build")
@@ -45,3 +69,37 @@ if(diff GREATER 1 OR diff LESS -1)
   message(FATAL_ERROR "x_front(0.5 s) = ${x} m, expected 0.26 m (x0 + a t^2/2): the body force had the wrong effect")
 endif()
 message(STATUS "example plugin: x_front(0.5 s) = ${x} m, expected 0.26 m")
+
+# The probe example, configured without a build type.
+run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/kinetic_energy_probe" -B "${WORK_DIR}/probe_build"
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_EXPORT_COMPILE_COMMANDS=ON)
+run(${CMAKE_COMMAND} --build "${WORK_DIR}/probe_build")
+file(READ "${WORK_DIR}/probe_build/compile_commands.json" commands)
+if(NOT commands MATCHES "-O3")
+  message(FATAL_ERROR "the plugin was built without optimisation (no -O3):\n${commands}")
+endif()
+run(${CMAKE_COMMAND} -E env FLUMEN_PLUGIN_PATH= "${prefix}/bin/flumen" run "${SOURCE_DIR}/examples/kinetic_energy_probe/scene.json"
+    --plugin-path "${WORK_DIR}/probe_build" --out "${WORK_DIR}/probe_out" --log-level warn)
+file(STRINGS "${WORK_DIR}/probe_out/probes/energy.csv" rows)
+list(GET rows 0 header)
+if(NOT header STREQUAL "t,kinetic_energy,max_speed")
+  message(FATAL_ERROR "probes/energy.csv header: ${header}")
+endif()
+list(GET rows -1 last)
+string(REPLACE "," ";" fields "${last}")
+list(GET fields 0 t)
+list(GET fields 1 energy)
+list(GET fields 2 speed)
+if(NOT t MATCHES "^0\\.5")
+  message(FATAL_ERROR "last sample at t = ${t}, expected 0.5")
+endif()
+# |u| = g t = 4.905 m/s, K = m (g t)^2 / 2 = 0.1 x 4.905^2 / 2 = 1.20295125 J/m; the
+# symplectic scheme is exact for a constant acceleration: tolerance 1e-9 (printing).
+decimal_to_nano("${speed}" speed_nano)
+decimal_to_nano("${energy}" energy_nano)
+math(EXPR speed_diff "${speed_nano} - 4905000000")
+math(EXPR energy_diff "${energy_nano} - 1202951250")
+if(speed_diff GREATER 2 OR speed_diff LESS -2 OR energy_diff GREATER 2 OR energy_diff LESS -2)
+  message(FATAL_ERROR "at t = 0.5 s: max_speed = ${speed} (expected 4.905), kinetic_energy = ${energy} (expected 1.20295125)")
+endif()
+message(STATUS "probe example: max_speed(0.5 s) = ${speed} m/s, kinetic_energy = ${energy} J/m")

@@ -40,4 +40,18 @@ double reduce_max(std::size_t n, double init, F&& f) {
       [](double a, double b) { return std::max(a, b); });
 }
 
+// sum over i of f(i). The blocks and the order in which their partial sums are added
+// depend only on n (tbb::parallel_deterministic_reduce with a simple partitioner), so
+// the result is bitwise the same for any thread count.
+template <class F>
+double reduce_sum(std::size_t n, F&& f) {
+  return tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<std::size_t>(0, n, kParticleGrain), 0.0,
+      [&](const tbb::blocked_range<std::size_t>& r, double s) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) s += f(i);
+        return s;
+      },
+      [](double a, double b) { return a + b; });
+}
+
 }  // namespace flumen

@@ -1,0 +1,63 @@
+// Example plugin of the probe family: the kinetic energy and the largest speed of the
+// fluid, sampled into probes/<name>.csv.
+#include <flumen/parallel.hpp>
+#include <flumen/registry.hpp>
+#include <flumen/sample_clock.hpp>
+
+#include <cmath>
+
+namespace example {
+
+using namespace flumen;
+
+// K = sum over fluid particles of m_i |u_i|^2 / 2 (J; J per metre of span in 2D) and
+// u_max = max over fluid particles of |u_i| (m/s), every `interval` of simulated time.
+template <int D>
+class KineticEnergyProbe final : public Component<D> {
+ public:
+  explicit KineticEnergyProbe(const Parameters& p)
+      : name_(p.string("name")), clock_{p.number("interval")} {}
+
+  void setup(SetupContext<D>& s) override {
+    probe_ = s.add_probe_output(name_, {"kinetic_energy", "max_speed"});
+    s.add_stage({"kinetic_energy:" + name_,
+                 Phase::observe,
+                 {"velocity", "mass", "kind"},
+                 {},
+                 {},
+                 [this](StepContext<D>& c) {
+                   if (!clock_.due(c.time)) return;
+                   const auto u = c.particles.velocity();
+                   const auto m = c.particles.mass();
+                   const auto kind = c.particles.kind();
+                   // reduce_sum and reduce_max give the same bits for any thread count.
+                   const double energy = reduce_sum(u.size(), [&](std::size_t i) {
+                     return kind[i] == kFluid ? 0.5 * m[i] * u[i].squaredNorm() : 0.0;
+                   });
+                   const double speed = reduce_max(u.size(), 0.0, [&](std::size_t i) {
+                     return kind[i] == kFluid ? u[i].norm() : 0.0;
+                   });
+                   const double row[2] = {energy, speed};
+                   c.write_probe(probe_, row);
+                 }});
+  }
+
+ private:
+  std::string name_;
+  SampleClock clock_;
+  int probe_ = -1;
+};
+
+}  // namespace example
+
+FLUMEN_PLUGIN(flumen_example_kinetic_energy_probe, registry) {
+  using namespace flumen;
+  registry.add_component<example::KineticEnergyProbe>(
+      {"probe.kinetic_energy",
+       "probe",
+       "kinetic energy and largest speed of the fluid",
+       "definition of kinetic energy",
+       "K = sum_fluid m_i |u_i|^2 / 2; u_max = max_fluid |u_i|",
+       {text("name", "kinetic_energy", "probe name: writes probes/<name>.csv"),
+        number("interval", 0.01, "s", "simulated time between samples", 0, 1e9)}});
+}
