@@ -70,3 +70,14 @@ add_test(NAME example_plugin_out_of_tree
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/example_plugin
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/example_plugin_test.cmake)
 set_tests_properties(example_plugin_out_of_tree PROPERTIES LABELS install TIMEOUT 900)
+
+# The SDK refuses at compile time a stage that writes through a read handle, reaches the
+# particle store without a declaration, or declares a write of the kind column.
+foreach(case declared_access write_through_reading undeclared_store_access write_to_kind)
+  add_library(sdk_${case} OBJECT EXCLUDE_FROM_ALL sdk/${case}.cpp)
+  target_link_libraries(sdk_${case} PRIVATE flumen::sdk)
+endforeach()
+add_test(NAME sdk_access_is_checked_at_compile_time
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/compile_checks.cmake)
+set_tests_properties(sdk_access_is_checked_at_compile_time PROPERTIES LABELS unit TIMEOUT 600)

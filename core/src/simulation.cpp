@@ -27,7 +27,6 @@
 
 namespace flumen {
 
-
 using nlohmann::json;
 
 template <int D>
@@ -55,8 +54,8 @@ class SimulationImpl<D>::Setup final : public SetupContext<D> {
     sim_.wall_state_owner_ = name_;
   }
   const std::vector<WallSurface<D>>& wall_surfaces() const override { return sim_.wall_surfaces_; }
-  void add_stage(Stage<D> stage) override {
-    sim_.stages_.push_back({std::move(stage), name_, 0.0, path_});
+  StageBuilder<D> add_stage(StageInfo info) override {
+    return sim_.new_stage(std::move(info), name_, path_);
   }
   void add_time_step_limit(std::string name, TimeStepLimit<D> limit) override {
     sim_.limits_.push_back({name_ + ": " + name, path_, std::move(limit)});
@@ -196,22 +195,22 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
   // Core stage: reset of the rates to gravity for fluid particles (rates phase); the
   // equation-of-state stage is added after the components (it skips walls whose
   // state a boundary component sets).
-  stages_.push_back({Stage<D>{"reset_rates",
-                              Phase::rates,
-                              {"kind"},
-                              {"acceleration@fluid", "density_rate"},
-                              {},
-                              [this](StepContext<D>& c) {
-                                auto a = c.particles.acceleration();
-                                auto d = c.particles.density_rate();
-                                auto kind = c.particles.kind();
-                                const Vec<D> g = constants_.gravity_vector<D>();
-                                for_each_particle(a.size(), [&](std::size_t i) {
-                                  if (kind[i] == kFluid) a[i] = g;
-                                  d[i] = 0;
-                                });
-                              }},
-                     "core", 0.0, ""});
+  {
+    auto st = new_stage({.name = "reset_rates", .phase = Phase::rates}, "core", "");
+    const auto kind = st.reads(field::kind);
+    const auto a = st.writes(field::acceleration, kFluid);
+    const auto d = st.writes(field::density_rate);
+    st.run([this, kind, a, d](StepContext<D>& c) {
+      const auto k = c[kind];
+      const auto acc = c[a];
+      const auto rate = c[d];
+      const Vec<D> g = constants_.gravity_vector<D>();
+      for_each_particle(c.size(), [&](std::size_t i) {
+        if (k[i] == kFluid) acc[i] = g;
+        rate[i] = 0;
+      });
+    });
+  }
 
   auto make = [&](const ResolvedComponent& c) {
     const RegistryEntry& e = load(c, catalog);
@@ -232,30 +231,32 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
         scene_error(file, "/integrator", integ_c.name + " did not provide an integrator"));
   for (const auto& c : others) make(c);
   const bool fluid_only = wall_state_claimed_;
-  stages_.push_back({Stage<D>{"equation_of_state",
-                              Phase::state,
-                              {fluid_only ? "density@fluid" : "density", "kind"},
-                              {fluid_only ? "pressure@fluid" : "pressure"},
-                              {},
-                              [this, fluid_only](StepContext<D>& c) {
-                                auto rho = c.particles.density();
-                                auto p = c.particles.pressure();
-                                const auto kind = c.particles.kind();
-                                for_each_block(rho.size(), [&](std::size_t b, std::size_t e) {
-                                  if (!fluid_only) {
-                                    c.eos.pressure(rho.subspan(b, e - b), p.subspan(b, e - b));
-                                    return;
-                                  }
-                                  for (std::size_t i = b; i < e; ++i)  // runs of fluid particles
-                                    if (kind[i] == kFluid) {
-                                      std::size_t j = i;
-                                      while (j < e && kind[j] == kFluid) ++j;
-                                      c.eos.pressure(rho.subspan(i, j - i), p.subspan(i, j - i));
-                                      i = j;
-                                    }
-                                });
-                              }},
-                     eos_c.name, 0.0, eos_c.path});
+  {
+    auto st =
+        new_stage({.name = "equation_of_state", .phase = Phase::state}, eos_c.name, eos_c.path);
+    const std::uint8_t only = fluid_only ? kFluid : kAnyKind;
+    const auto density = st.reads(field::density, only);
+    const auto kind = st.reads(field::kind);
+    const auto pressure = st.writes(field::pressure, only);
+    st.run([fluid_only, density, kind, pressure](StepContext<D>& c) {
+      const auto rho = c[density];
+      const auto p = c[pressure];
+      const auto k = c[kind];
+      for_each_block(rho.size(), [&](std::size_t b, std::size_t e) {
+        if (!fluid_only) {
+          c.eos.pressure(rho.subspan(b, e - b), p.subspan(b, e - b));
+          return;
+        }
+        for (std::size_t i = b; i < e; ++i)  // runs of fluid particles
+          if (k[i] == kFluid) {
+            std::size_t j = i;
+            while (j < e && k[j] == kFluid) ++j;
+            c.eos.pressure(rho.subspan(i, j - i), p.subspan(i, j - i));
+            i = j;
+          }
+      });
+    });
+  }
   choose_frame_fields();
   order_stages();
 }
@@ -308,7 +309,22 @@ void SimulationImpl<D>::choose_frame_fields() {
 }
 
 template <int D>
+StageBuilder<D> SimulationImpl<D>::new_stage(StageInfo info, const std::string& component,
+                                             const std::string& path) {
+  Stage<D> stage;
+  stage.name = std::move(info.name);
+  stage.phase = info.phase;
+  stages_.push_back({std::move(stage), component, 0.0, path});
+  return StageBuilder<D>(stages_.back().stage, particles_);
+}
+
+template <int D>
 void SimulationImpl<D>::order_stages() {
+  for (const auto& s : stages_)
+    if (!s.stage.run)
+      throw InputError(scene_error(scene_.file, s.path.empty() ? "/" : s.path,
+                                   "stage '" + s.stage.name + "' of " + s.component +
+                                       " was declared without a body (StageBuilder::run)"));
   std::vector<StageDeclaration> declared;
   for (const auto& s : stages_)
     declared.push_back({s.stage.name, s.component, s.stage.phase, s.stage.reads, s.stage.writes,
@@ -320,7 +336,7 @@ void SimulationImpl<D>::order_stages() {
   } catch (const InputError& e) {
     throw InputError(scene_error(scene_.file, "/components", e.what()));
   }
-  std::vector<StageEntry> ordered;
+  std::deque<StageEntry> ordered;
   for (std::size_t k : order) ordered.push_back(std::move(stages_[k]));
   stages_ = std::move(ordered);
   for (auto& v : phase_stages_) v.clear();

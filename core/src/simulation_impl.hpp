@@ -5,6 +5,7 @@
 
 #include <array>
 #include <chrono>
+#include <deque>
 #include <fstream>
 #include <functional>
 #include <memory>
@@ -40,6 +41,8 @@ class SimulationImpl final : public Simulation {
   class Setup;
 
   const RegistryEntry& load(const ResolvedComponent& c, const PluginCatalog& catalog);
+  // A new stage of `component` (at JSON pointer `path`), declared through the builder.
+  StageBuilder<D> new_stage(StageInfo info, const std::string& component, const std::string& path);
   void order_stages();
   void choose_frame_fields();
   void report_start(const std::string& out, bool writes, long max_steps);
@@ -71,7 +74,7 @@ class SimulationImpl final : public Simulation {
   ParticleStore<D> particles_;
   CellLinkedList<D> cells_;
   NeighbourList neighbours_;
-  std::vector<StageEntry> stages_;
+  std::deque<StageEntry> stages_;  // a deque: builders keep references while setting up
   std::array<std::vector<std::size_t>, kPhaseCount> phase_stages_;
   struct LimitEntry {
     std::string name, path;

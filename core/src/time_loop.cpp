@@ -35,8 +35,7 @@ std::string format_duration(double s) {
 
 template <int D>
 StepContext<D> SimulationImpl<D>::step_context(double time) {
-  StepContext<D> c{particles_, neighbours_, cells_, constants_, *kernel_,
-                   *eos_,      time,        dt_,    step_,      {}};
+  StepContext<D> c(particles_, neighbours_, cells_, constants_, *kernel_, *eos_, time, dt_, step_);
   c.write_probe = [this](int probe, std::span<const double> values) {
     if (!write_probes_ || probe < 0 || probe >= static_cast<int>(probe_files_.size()) ||
         !probe_files_[probe])
@@ -257,7 +256,7 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
     s.energy_start = total_energy();
     // Stage times count the time loop only, not the initial evaluation.
     for (auto& st : stages_) st.seconds = 0;
-    neighbour_seconds_ = 0;
+    neighbour_seconds_ = output_seconds = 0;  // frame 0 is written before the timed loop
     list_builds_ = 0;
     wall0 = last_progress = Clock::now();
     while (time_ < end_time_ * (1 - 1e-12) && (max_steps == 0 || step_ < max_steps)) {

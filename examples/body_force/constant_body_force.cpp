@@ -15,22 +15,23 @@ class ConstantBodyForce final : public Component<D> {
     for (int k = 0; k < D; ++k) a_[k] = p.vector("acceleration")[k];
   }
   void setup(SetupContext<D>& s) override {
-    s.add_stage({"constant_body_force",
-                 Phase::rates,
-                 {"kind"},
-                 {},
-                 {"acceleration"},
-                 [this](StepContext<D>& c) {
-                   auto a = c.particles.acceleration();
-                   const auto kind = c.particles.kind();
-                   for_each_particle(a.size(), [&](std::size_t i) {
-                     if (kind[i] == kFluid) a[i] += a_;
-                   });
-                 }});
+    // Each declaration is also the handle through which the stage reaches the field.
+    auto stage = s.add_stage({.name = "constant_body_force", .phase = Phase::rates});
+    kind_ = stage.reads(field::kind);
+    acceleration_ = stage.accumulates(field::acceleration, kFluid);
+    stage.run([this](StepContext<D>& c) {
+      const auto a = c[acceleration_];
+      const auto kind = c[kind_];
+      for_each_particle(c.size(), [&](std::size_t i) {
+        if (kind[i] == kFluid) a[i] += a_;
+      });
+    });
   }
 
  private:
   Vec<D> a_;
+  Reading<KindColumn> kind_;
+  Writing<VectorField> acceleration_;
 };
 
 }  // namespace example

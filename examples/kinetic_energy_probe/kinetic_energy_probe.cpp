@@ -20,32 +20,33 @@ class KineticEnergyProbe final : public Component<D> {
 
   void setup(SetupContext<D>& s) override {
     probe_ = s.add_probe_output(name_, {"kinetic_energy", "max_speed"});
-    s.add_stage({"kinetic_energy:" + name_,
-                 Phase::observe,
-                 {"velocity", "mass", "kind"},
-                 {},
-                 {},
-                 [this](StepContext<D>& c) {
-                   if (!clock_.due(c.time)) return;
-                   const auto u = c.particles.velocity();
-                   const auto m = c.particles.mass();
-                   const auto kind = c.particles.kind();
-                   // reduce_sum and reduce_max give the same bits for any thread count.
-                   const double energy = reduce_sum(u.size(), [&](std::size_t i) {
-                     return kind[i] == kFluid ? 0.5 * m[i] * u[i].squaredNorm() : 0.0;
-                   });
-                   const double speed = reduce_max(u.size(), 0.0, [&](std::size_t i) {
-                     return kind[i] == kFluid ? u[i].norm() : 0.0;
-                   });
-                   const double row[2] = {energy, speed};
-                   c.write_probe(probe_, row);
-                 }});
+    auto stage = s.add_stage({.name = "kinetic_energy:" + name_, .phase = Phase::observe});
+    velocity_ = stage.reads(field::velocity);
+    mass_ = stage.reads(field::mass);
+    kind_ = stage.reads(field::kind);
+    stage.run([this](StepContext<D>& c) {
+      if (!clock_.due(c.time)) return;
+      const auto u = c[velocity_];
+      const auto m = c[mass_];
+      const auto kind = c[kind_];
+      // reduce_sum and reduce_max give the same bits for any thread count.
+      const double energy = reduce_sum(u.size(), [&](std::size_t i) {
+        return kind[i] == kFluid ? 0.5 * m[i] * u[i].squaredNorm() : 0.0;
+      });
+      const double speed = reduce_max(
+          u.size(), 0.0, [&](std::size_t i) { return kind[i] == kFluid ? u[i].norm() : 0.0; });
+      const double row[2] = {energy, speed};
+      c.write_probe(probe_, row);
+    });
   }
 
  private:
   std::string name_;
   SampleClock clock_;
   int probe_ = -1;
+  Reading<VectorField> velocity_;
+  Reading<ScalarField> mass_;
+  Reading<KindColumn> kind_;
 };
 
 }  // namespace example

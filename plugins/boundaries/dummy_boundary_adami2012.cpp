@@ -23,24 +23,26 @@ class DummyBoundaryAdami2012 final : public Component<D> {
     s.claim_wall_state();
     g_ = s.constants().template gravity_vector<D>();
     rho0_ = s.constants().density;
-    s.add_stage({"wall_pressure_extrapolation",
-                 Phase::state,
-                 {"position", "pressure@fluid", "density@fluid", "acceleration@wall", "kind"},
-                 {"pressure@wall", "density@wall"},
-                 {},
-                 [this](StepContext<D>& c) { run(c); }});
+    auto st = s.add_stage({.name = "wall_pressure_extrapolation", .phase = Phase::state});
+    x_ = st.reads(field::position);
+    st.reads(field::pressure, kFluid);  // read through p_: the fluid part of the same field
+    st.reads(field::density, kFluid);
+    a_ = st.reads(field::acceleration, kWall);
+    kind_ = st.reads(field::kind);
+    p_ = st.writes(field::pressure, kWall);
+    rho_ = st.writes(field::density, kWall);
+    st.run([this](StepContext<D>& c) { run(c); });
   }
 
  private:
   void run(StepContext<D>& c) const {
-    auto& P = c.particles;
-    const auto x = P.position();
-    const auto a = P.acceleration();
-    const auto kind = P.kind();
-    auto p = P.pressure();
-    auto rho = P.density();
+    const auto x = c[x_];
+    const auto a = c[a_];
+    const auto kind = c[kind_];
+    const auto p = c[p_];
+    const auto rho = c[rho_];
     const auto& nl = c.neighbours;
-    for_each_particle(P.size(), [&](std::size_t w) {
+    for_each_particle(c.size(), [&](std::size_t w) {
       if (kind[w] != kWall) return;
       double sum_w = 0, sum_p = 0;
       Vec<D> sum_rx = Vec<D>::Zero();
@@ -66,6 +68,9 @@ class DummyBoundaryAdami2012 final : public Component<D> {
   bool clamp_;
   Vec<D> g_;
   double rho0_ = 1000;
+  Reading<VectorField> x_, a_;
+  Reading<KindColumn> kind_;
+  Writing<ScalarField> p_, rho_;
 };
 
 }  // namespace

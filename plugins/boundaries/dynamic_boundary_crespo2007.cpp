@@ -17,42 +17,40 @@ class DynamicBoundaryCrespo2007 final : public Component<D> {
   explicit DynamicBoundaryCrespo2007(const Parameters&) {}
   void setup(SetupContext<D>& s) override {
     rho0_ = s.constants().density;
-    s.add_stage({"wall_density_clamp",
-                 Phase::state,
-                 {"kind", "density@wall"},
-                 {"density@wall"},
-                 {},
-                 [this](StepContext<D>& c) {
-                   auto rho = c.particles.density();
-                   const auto kind = c.particles.kind();
-                   for_each_particle(rho.size(), [&](std::size_t i) {
-                     if (kind[i] == kWall) rho[i] = std::max(rho[i], rho0_);
-                   });
-                 }});
-    s.add_stage({"wall_continuity",
-                 Phase::rates,
-                 {"position", "velocity", "mass", "kind"},
-                 {},
-                 {"density_rate"},
-                 [](StepContext<D>& c) {
-                   auto& P = c.particles;
-                   const auto x = P.position();
-                   const auto u = P.velocity();
-                   const auto m = P.mass();
-                   const auto kind = P.kind();
-                   auto drho = P.density_rate();
-                   const auto& nl = c.neighbours;
-                   for_each_particle(P.size(), [&](std::size_t i) {
-                     if (kind[i] != kWall) return;
-                     double sum = 0;
-                     for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-                       const std::uint32_t j = nl.j[k];
-                       if (kind[j] != kFluid) continue;
-                       sum += m[j] * (u[i] - u[j]).dot(nl.displacement(x, i, k)) * nl.f[k];
-                     }
-                     drho[i] += sum;
-                   });
-                 }});
+    auto clamp = s.add_stage({.name = "wall_density_clamp", .phase = Phase::state});
+    const auto kinds = clamp.reads(field::kind);
+    const auto density = clamp.updates(field::density, kWall);
+    clamp.run([this, kinds, density](StepContext<D>& c) {
+      const auto rho = c[density];
+      const auto kind = c[kinds];
+      for_each_particle(rho.size(), [&](std::size_t i) {
+        if (kind[i] == kWall) rho[i] = std::max(rho[i], rho0_);
+      });
+    });
+    auto st = s.add_stage({.name = "wall_continuity", .phase = Phase::rates});
+    const auto position = st.reads(field::position);
+    const auto velocity = st.reads(field::velocity);
+    const auto mass = st.reads(field::mass);
+    const auto kind_in = st.reads(field::kind);
+    const auto rate = st.accumulates(field::density_rate);
+    st.run([=](StepContext<D>& c) {
+      const auto x = c[position];
+      const auto u = c[velocity];
+      const auto m = c[mass];
+      const auto kind = c[kind_in];
+      const auto drho = c[rate];
+      const auto& nl = c.neighbours;
+      for_each_particle(c.size(), [&](std::size_t i) {
+        if (kind[i] != kWall) return;
+        double sum = 0;
+        for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
+          const std::uint32_t j = nl.j[k];
+          if (kind[j] != kFluid) continue;
+          sum += m[j] * (u[i] - u[j]).dot(nl.displacement(x, i, k)) * nl.f[k];
+        }
+        drho[i] += sum;
+      });
+    });
   }
 
  private:

@@ -61,27 +61,24 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
     // particle that reaches a wall in a fast, thin layer can cross it: such particles are
     // reflected back (position and normal velocity relative to the wall), and counted.
     crossings_probe_ = s.add_probe_output("ghost_wall_crossings", {"reflected_total"});
-    s.add_stage({"ghost_wall_reflection",
-                 Phase::post_step,
-                 {"position", "velocity", "kind"},
-                 {"position", "velocity"},
-                 {},
-                 [this](StepContext<D>& c) { reflect_crossings(c); }});
-    s.add_stage({"ghost_particles",
-                 Phase::rates,
-                 {"position", "velocity", "pressure", "density", "mass", "kind", "group"},
-                 {},
-                 {"acceleration@fluid", "density_rate"},
-                 [this](StepContext<D>& c) { run(c); }});
+    // The reflection needs the objects' pose and velocity only.
+    auto reflection = s.add_stage({.name = "ghost_wall_reflection", .phase = Phase::post_step});
+    x_out_ = reflection.updates(field::position);
+    u_out_ = reflection.updates(field::velocity);
+    kind_ = reflection.reads(field::kind);
+    motion_.declare_reads(reflection, false);
+    reflection.run([this](StepContext<D>& c) { reflect_crossings(c); });
+    auto st = s.add_stage({.name = "ghost_particles", .phase = Phase::rates});
+    declare_reads(st);
+    a_ = st.accumulates(field::acceleration, kFluid);
+    drho_ = st.accumulates(field::density_rate);
+    st.run([this](StepContext<D>& c) { run(c); });
     if (force_interval_ > 0) {
       const auto columns = boundaries::force_columns(s.wall_surfaces(), force_groups_);
       probe_ = s.add_probe_output("ghost_wall_forces", columns);
-      s.add_stage({"ghost_wall_forces",
-                   Phase::observe,
-                   {"position", "velocity", "pressure", "density", "mass", "kind"},
-                   {},
-                   {},
-                   [this](StepContext<D>& c) { write_forces(c); }});
+      auto forces = s.add_stage({.name = "ghost_wall_forces", .phase = Phase::observe});
+      declare_reads(forces);
+      forces.run([this](StepContext<D>& c) { write_forces(c); });
     }
   }
 
@@ -102,6 +99,17 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
     std::vector<int> op;
   };
 
+  // What the ghost sum and the force probe read: the fluid state, the object motion.
+  void declare_reads(StageBuilder<D>& st) {
+    x_ = st.reads(field::position);
+    u_ = st.reads(field::velocity);
+    p_ = st.reads(field::pressure);
+    rho_ = st.reads(field::density);
+    m_ = st.reads(field::mass);
+    kind_ = st.reads(field::kind);
+    motion_.declare_reads(st, true);  // the ghost pressure uses the wall's acceleration
+  }
+
   void add_to_plane(const WallElement<D>& e, std::uint32_t group) {
     const double offset = e.normal.dot(e.vertex[0]);
     Vec<D> lo = e.vertex[0], hi = e.vertex[0];
@@ -118,8 +126,8 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
 
   // Places the planes with their objects' motion: n = R n0 and, from
   // d = n0.(c0 + R^T (x - c)) - offset0, offset = offset0 + n.c - n0.c0.
-  void refresh_planes(const ParticleStore<D>& particles, bool check_rigid) {
-    motion_.update(particles, check_rigid);
+  void refresh_planes(const StepContext<D>& c, bool check_rigid) {
+    motion_.update(c, check_rigid);
     for (Plane& p : planes_) {
       p.normal = motion_.rotate(p.group, p.normal0);
       const Vec<D> c0 = motion_.to_reference(p.group, Vec<D>::Zero());
@@ -199,13 +207,12 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
   // Collects the ghosts within the support of fluid particle i into the scratch and
   // evaluates the kernel for them in one batch.
   void collect(std::size_t i, const StepContext<D>& c, Scratch& s) const {
-    const auto& P = c.particles;
-    const auto x = P.position();
-    const auto u = P.velocity();
-    const auto p = P.pressure();
-    const auto rho = P.density();
-    const auto m = P.mass();
-    const auto kind = P.kind();
+    const auto x = c[x_];
+    const auto u = c[u_];
+    const auto p = c[p_];
+    const auto rho = c[rho_];
+    const auto m = c[m_];
+    const auto kind = c[kind_];
     s.r.clear(), s.x_ig.clear(), s.u_ig.clear(), s.mass.clear(), s.pressure.clear(),
         s.density.clear(), s.op.clear();
     int masks[8];
@@ -251,14 +258,13 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
   }
 
   void run(StepContext<D>& c) {
-    refresh_planes(c.particles, true);
-    auto& P = c.particles;
-    const auto kind = P.kind();
-    const auto p = P.pressure();
-    const auto rho = P.density();
-    auto a = P.acceleration();
-    auto drho = P.density_rate();
-    for_each_particle(P.size(), [&](std::size_t i) {
+    refresh_planes(c, true);
+    const auto kind = c[kind_];
+    const auto p = c[p_];
+    const auto rho = c[rho_];
+    const auto a = c[a_];
+    const auto drho = c[drho_];
+    for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       static thread_local Scratch s;
       collect(i, c, s);
@@ -274,13 +280,12 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
   }
 
   void reflect_crossings(StepContext<D>& c) {
-    auto& P = c.particles;
-    auto x = P.position();
-    auto u = P.velocity();
-    const auto kind = P.kind();
+    const auto x = c[x_out_];
+    const auto u = c[u_out_];
+    const auto kind = c[kind_];
     const long before = reflected_;
-    refresh_planes(P, false);
-    for (std::size_t i = 0; i < P.size(); ++i) {
+    refresh_planes(c, false);
+    for (std::size_t i = 0; i < c.size(); ++i) {
       if (kind[i] != kFluid) continue;
       for (const Plane& pl : planes_) {
         const double d = distance(pl, x[i]);
@@ -296,16 +301,15 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
   // fluid masses; a corner ghost's share is split between its walls.
   void write_forces(StepContext<D>& c) {
     if (!clock_.due(c.time)) return;
-    refresh_planes(c.particles, false);
-    const auto& P = c.particles;
-    const auto kind = P.kind();
-    const auto p = P.pressure();
-    const auto rho = P.density();
-    const auto m = P.mass();
-    const auto x = P.position();
+    refresh_planes(c, false);
+    const auto kind = c[kind_];
+    const auto p = c[p_];
+    const auto rho = c[rho_];
+    const auto m = c[m_];
+    const auto x = c[x_];
     boundaries::ObjectLoads<D> loads(motion_.centres());
     Scratch s;
-    for (std::size_t i = 0; i < P.size(); ++i) {
+    for (std::size_t i = 0; i < c.size(); ++i) {
       if (kind[i] != kFluid) continue;
       collect(i, c, s);
       for (std::size_t k = 0; k < s.r.size(); ++k) {
@@ -335,6 +339,11 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
   boundaries::WallObjectMotion<D> motion_;
   int probe_ = -1, crossings_probe_ = -1;
   long reflected_ = 0;
+  Reading<VectorField> x_, u_;
+  Reading<ScalarField> p_, rho_, m_;
+  Reading<KindColumn> kind_;
+  Writing<VectorField> x_out_, u_out_, a_;
+  Writing<ScalarField> drho_;
 };
 
 }  // namespace

@@ -47,25 +47,30 @@ class RepulsiveBoundaryMonaghanKajtar2009 final : public Component<D> {
     for (const auto& surface : s.wall_surfaces())
       objects_ = std::max<std::size_t>(objects_, surface.group + 1);
     motion_.initialise(s.particles(), objects_, s.component_name());
-    s.add_stage({"repulsive_wall_force",
-                 Phase::rates,
-                 {"position", "mass", "kind", "group"},
-                 {},
-                 {"acceleration@fluid"},
-                 [this](StepContext<D>& c) { run(c); }});
+    auto st = s.add_stage({.name = "repulsive_wall_force", .phase = Phase::rates});
+    declare_reads(st, kos_);
+    a_ = st.accumulates(field::acceleration, kFluid);
+    st.run([this](StepContext<D>& c) { run(c); });
     if (force_interval_ > 0) {
       const auto columns = boundaries::force_columns(s.wall_surfaces(), force_groups_);
       probe_ = s.add_probe_output("repulsive_wall_forces", columns);
-      s.add_stage({"repulsive_wall_forces",
-                   Phase::observe,
-                   {"position", "mass", "kind", "group"},
-                   {},
-                   {},
-                   [this](StepContext<D>& c) { write_forces(c); }});
+      auto forces = s.add_stage({.name = "repulsive_wall_forces", .phase = Phase::observe});
+      declare_reads(forces, true);
+      forces.run([this](StepContext<D>& c) { write_forces(c); });
     }
   }
 
  private:
+  // The fields both stages read; wall normals and the object motion for the Kos form.
+  // The force needs the objects' rotation (Kos form); the force probe their centroids.
+  void declare_reads(StageBuilder<D>& st, bool motion) {
+    x_ = st.reads(field::position);
+    m_ = st.reads(field::mass);
+    kind_ = st.reads(field::kind);
+    group_ = st.reads(field::group);
+    if (kos_) normals_ = st.reads(normal_);
+    if (motion) motion_.declare_reads(st, false);
+  }
   // Normal of each wall particle: that of the nearest face of its object (t = 0).
   void assign_normals(SetupContext<D>& s) {
     auto& P = s.particles();
@@ -121,16 +126,15 @@ class RepulsiveBoundaryMonaghanKajtar2009 final : public Component<D> {
     return kos_ ? motion_.rotate(group[k], normals[k]) : Vec<D>::Zero();
   }
   void run(StepContext<D>& c) {
-    auto& P = c.particles;
-    const auto x = P.position();
-    const auto m = P.mass();
-    const auto kind = P.kind();
-    const auto group = P.group();
-    auto a = P.acceleration();
+    const auto x = c[x_];
+    const auto m = c[m_];
+    const auto kind = c[kind_];
+    const auto group = c[group_];
+    const auto a = c[a_];
     const auto& nl = c.neighbours;
-    if (kos_) motion_.update(P, false);
-    const auto normals = kos_ ? P.vector(normal_) : std::span<const Vec<D>>();
-    for_each_particle(P.size(), [&](std::size_t i) {
+    if (kos_) motion_.update(c, false);
+    const auto normals = kos_ ? c[normals_] : std::span<const Vec<D>>();
+    for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       Vec<D> sum = Vec<D>::Zero();
       for (std::size_t q = nl.begin(i); q < nl.end(i); ++q) {
@@ -145,16 +149,15 @@ class RepulsiveBoundaryMonaghanKajtar2009 final : public Component<D> {
   // wall particles k; torque about the object's centroid.
   void write_forces(StepContext<D>& c) {
     if (!clock_.due(c.time)) return;
-    auto& P = c.particles;
-    const auto x = P.position();
-    const auto m = P.mass();
-    const auto kind = P.kind();
-    const auto group = P.group();
+    const auto x = c[x_];
+    const auto m = c[m_];
+    const auto kind = c[kind_];
+    const auto group = c[group_];
     const auto& nl = c.neighbours;
-    motion_.update(P, false);
-    const auto normals = kos_ ? P.vector(normal_) : std::span<const Vec<D>>();
+    motion_.update(c, false);
+    const auto normals = kos_ ? c[normals_] : std::span<const Vec<D>>();
     boundaries::ObjectLoads<D> loads(motion_.centres());
-    for (std::size_t i = 0; i < P.size(); ++i) {
+    for (std::size_t i = 0; i < c.size(); ++i) {
       if (kind[i] != kFluid) continue;
       for (std::size_t q = nl.begin(i); q < nl.end(i); ++q) {
         const std::uint32_t k = nl.j[q];
@@ -176,6 +179,11 @@ class RepulsiveBoundaryMonaghanKajtar2009 final : public Component<D> {
   std::vector<std::uint32_t> force_groups_;
   SampleClock clock_{force_interval_};
   int probe_ = -1;
+  Reading<VectorField> x_, normals_;
+  Reading<ScalarField> m_;
+  Reading<KindColumn> kind_;
+  Reading<GroupColumn> group_;
+  Writing<VectorField> a_;
 };
 
 }  // namespace

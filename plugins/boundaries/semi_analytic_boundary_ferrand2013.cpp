@@ -108,55 +108,74 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
     grad_gamma_ = P.add_vector("grad_gamma", s.component_name());
     gamma_x_ = P.add_vector("gamma_position", s.component_name());
     gamma_flux_ = P.add_scalar("gamma_wall_flux", s.component_name());
-    s.add_stage({"semi_analytic_walls",
-                 Phase::state,
-                 {"position", "velocity", "pressure@fluid", "density@fluid", "kind", "gamma",
-                  "grad_gamma", "gamma_position", "gamma_wall_flux"},
-                 {"gamma", "grad_gamma", "gamma_position", "gamma_wall_flux"},
-                 {},
-                 [this](StepContext<D>& c) { walls(c); }});
-    s.add_stage({"semi_analytic_wall_terms",
-                 Phase::rates,
-                 {"position", "velocity", "pressure", "density", "mass", "kind", "grad_gamma"},
-                 {},
-                 {"acceleration@fluid", "density_rate"},
-                 [this](StepContext<D>& c) { wall_terms(c); }});
-    s.add_stage({"semi_analytic_renormalisation",
-                 Phase::coupling,
-                 {"gamma", "kind", "acceleration@fluid", "density_rate"},
-                 {"acceleration@fluid", "density_rate"},
-                 {},
-                 [this](StepContext<D>& c) { renormalise(c); }});
+    {
+      auto st = s.add_stage({.name = "semi_analytic_walls", .phase = Phase::state});
+      x_ = st.reads(field::position);
+      u_ = st.reads(field::velocity);
+      p_ = st.reads(field::pressure, kFluid);
+      rho_ = st.reads(field::density, kFluid);
+      kind_ = st.reads(field::kind);
+      gamma_out_ = st.updates(gamma_);
+      grad_out_ = st.updates(grad_gamma_);
+      xprev_out_ = st.updates(gamma_x_);
+      flux_out_ = st.updates(gamma_flux_);
+      motion_.declare_reads(st, true);  // the hydrostatic wall pressure uses a_wall
+      st.run([this](StepContext<D>& c) { walls(c); });
+    }
+    {
+      auto st = s.add_stage({.name = "semi_analytic_wall_terms", .phase = Phase::rates});
+      x_ = st.reads(field::position);
+      u_ = st.reads(field::velocity);
+      p_ = st.reads(field::pressure);
+      rho_ = st.reads(field::density);
+      m_ = st.reads(field::mass);
+      kind_ = st.reads(field::kind);
+      grad_in_ = st.reads(grad_gamma_);
+      acc_ = st.accumulates(field::acceleration, kFluid);
+      drho_ = st.accumulates(field::density_rate);
+      st.run([this](StepContext<D>& c) { wall_terms(c); });
+    }
+    {
+      auto st = s.add_stage({.name = "semi_analytic_renormalisation", .phase = Phase::coupling});
+      gamma_in_ = st.reads(gamma_);
+      kind_ = st.reads(field::kind);
+      acc_ = st.updates(field::acceleration, kFluid);
+      drho_ = st.updates(field::density_rate);
+      st.run([this](StepContext<D>& c) { renormalise(c); });
+    }
     // A particle that crosses a face anyway (a fast, thin layer) is reflected back and
     // counted: behind the wall it would see no wall at all.
     crossings_probe_ = s.add_probe_output("semi_analytic_wall_crossings", {"reflected_total"});
-    s.add_stage({"semi_analytic_wall_reflection",
-                 Phase::post_step,
-                 {"position", "velocity", "kind"},
-                 {"position", "velocity"},
-                 {},
-                 [this](StepContext<D>& c) { reflect_crossings(c); }});
+    {
+      auto st = s.add_stage({.name = "semi_analytic_wall_reflection", .phase = Phase::post_step});
+      x_out_ = st.updates(field::position);
+      u_out_ = st.updates(field::velocity);
+      kind_ = st.reads(field::kind);
+      st.run([this](StepContext<D>& c) { reflect_crossings(c); });
+    }
     gamma_probe_ = s.add_probe_output("semi_analytic_gamma", {"max_drift", "min_gamma"});
-    s.add_stage({"semi_analytic_gamma_check",
-                 Phase::observe,
-                 {"gamma", "kind"},
-                 {},
-                 {},
-                 [this](StepContext<D>& c) {
-                   if (!check_due_) return;
-                   const double v[2] = {last_drift_, last_min_gamma_};
-                   c.write_probe(gamma_probe_, v);
-                   check_due_ = false;
-                 }});
+    {
+      auto st = s.add_stage({.name = "semi_analytic_gamma_check", .phase = Phase::observe});
+      st.reads(gamma_);
+      st.reads(field::kind);
+      st.run([this](StepContext<D>& c) {
+        if (!check_due_) return;
+        const double v[2] = {last_drift_, last_min_gamma_};
+        c.write_probe(gamma_probe_, v);
+        check_due_ = false;
+      });
+    }
     if (force_interval_ > 0) {
       const auto columns = boundaries::force_columns(s.wall_surfaces(), force_groups_);
       force_probe_ = s.add_probe_output("semi_analytic_wall_forces", columns);
-      s.add_stage({"semi_analytic_wall_forces",
-                   Phase::observe,
-                   {"position", "pressure", "density", "mass", "kind", "gamma"},
-                   {},
-                   {},
-                   [this](StepContext<D>& c) { write_forces(c); }});
+      auto st = s.add_stage({.name = "semi_analytic_wall_forces", .phase = Phase::observe});
+      x_ = st.reads(field::position);
+      p_ = st.reads(field::pressure);
+      rho_ = st.reads(field::density);
+      m_ = st.reads(field::mass);
+      kind_ = st.reads(field::kind);
+      st.reads(gamma_);
+      st.run([this](StepContext<D>& c) { write_forces(c); });
     }
   }
 
@@ -300,12 +319,11 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
 
   // Pairs (fluid particle, face) by fluid particle: count, then fill.
   void find_pairs(const StepContext<D>& c, bool volume) {
-    const auto& P = c.particles;
-    const auto x = P.position();
-    const auto p = P.pressure();
-    const auto rho = P.density();
-    const auto kind = P.kind();
-    const std::size_t n = P.size();
+    const auto x = c[x_];
+    const auto p = c[p_];
+    const auto rho = c[rho_];
+    const auto kind = c[kind_];
+    const std::size_t n = c.size();
     offset_.resize(n + 1);
     for_each_particle(n, [&](std::size_t a) {
       std::uint32_t count = 0;
@@ -351,23 +369,22 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
   }
 
   void walls(StepContext<D>& c) {
-    auto& P = c.particles;
-    motion_.update(P);
+    motion_.update(c);
     refresh_faces();
     const bool check =
         !initialised_ || analytic_ ||
         (check_interval_ > 0 && c.step % check_interval_ == 0 && c.step != checked_step_);
     find_pairs(c, check);
     // gamma: closed form at t = 0 (or always, "analytic"); else evolved along the path.
-    const auto x = P.position();
-    const auto kind = P.kind();
-    auto gamma = P.scalar(gamma_);
-    auto grad = P.vector(grad_gamma_);
-    auto xprev = P.vector(gamma_x_);
-    auto flux = P.scalar(gamma_flux_);
+    const auto x = c[x_];
+    const auto kind = c[kind_];
+    const auto gamma = c[gamma_out_];
+    const auto grad = c[grad_out_];
+    const auto xprev = c[xprev_out_];
+    const auto flux = c[flux_out_];
     const double dt = c.time - previous_time_;
     const bool evolve = initialised_ && !analytic_;
-    const double drift = reduce_max(P.size(), 0.0, [&](std::size_t a) {
+    const double drift = reduce_max(c.size(), 0.0, [&](std::size_t a) {
       if (kind[a] != kFluid) return 0.0;
       Vec<D> gr = Vec<D>::Zero();
       double fl = 0, closed = 1;
@@ -391,7 +408,7 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
     });
     if (check && evolve) {
       last_drift_ = drift;
-      last_min_gamma_ = -reduce_max(P.size(), -INFINITY, [&](std::size_t a) {
+      last_min_gamma_ = -reduce_max(c.size(), -INFINITY, [&](std::size_t a) {
         return kind[a] == kFluid ? -gamma[a] : -INFINITY;
       });
       checked_step_ = c.step;
@@ -402,18 +419,17 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
   }
 
   void wall_terms(StepContext<D>& c) {
-    auto& P = c.particles;
-    const auto x = P.position();
-    const auto u = P.velocity();
-    const auto p = P.pressure();
-    const auto rho = P.density();
-    const auto m = P.mass();
-    const auto kind = P.kind();
-    const auto grad_gamma = P.vector(grad_gamma_);
-    auto acc = P.acceleration();
-    auto drho = P.density_rate();
+    const auto x = c[x_];
+    const auto u = c[u_];
+    const auto p = c[p_];
+    const auto rho = c[rho_];
+    const auto m = c[m_];
+    const auto kind = c[kind_];
+    const auto grad_gamma = c[grad_in_];
+    const auto acc = c[acc_];
+    const auto drho = c[drho_];
     const auto& nl = c.neighbours;
-    for_each_particle(P.size(), [&](std::size_t a) {
+    for_each_particle(c.size(), [&](std::size_t a) {
       if (kind[a] != kFluid || offset_[a] == offset_[a + 1]) return;
       Vec<D> sum_a = Vec<D>::Zero();
       Eigen::Matrix<double, D, D> normals = Eigen::Matrix<double, D, D>::Zero();
@@ -485,12 +501,11 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
   }
 
   void reflect_crossings(StepContext<D>& c) {
-    auto& P = c.particles;
-    auto x = P.position();
-    auto u = P.velocity();
-    const auto kind = P.kind();
+    const auto x = c[x_out_];
+    const auto u = c[u_out_];
+    const auto kind = c[kind_];
     const long before = reflected_;
-    for (std::size_t i = 0; i < P.size(); ++i) {
+    for (std::size_t i = 0; i < c.size(); ++i) {
       if (kind[i] != kFluid) continue;
       for_each_face(x[i], [&](std::uint32_t f) {
         const auto& e = current_[f];
@@ -504,12 +519,11 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
   }
 
   void renormalise(StepContext<D>& c) {
-    auto& P = c.particles;
-    const auto gamma = P.scalar(gamma_);
-    const auto kind = P.kind();
-    auto acc = P.acceleration();
-    auto drho = P.density_rate();
-    for_each_particle(P.size(), [&](std::size_t a) {
+    const auto gamma = c[gamma_in_];
+    const auto kind = c[kind_];
+    const auto acc = c[acc_];
+    const auto drho = c[drho_];
+    for_each_particle(c.size(), [&](std::size_t a) {
       if (kind[a] != kFluid) return;
       const double inv = 1.0 / std::max(gamma[a], min_gamma_);
       acc[a] = g_ + (acc[a] - g_) * inv;
@@ -526,14 +540,13 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
   // underestimated (gamma_w < 1/2 there).
   void write_forces(StepContext<D>& c) {
     if (!clock_.due(c.time)) return;
-    const auto& P = c.particles;
-    const auto p = P.pressure();
-    const auto rho = P.density();
-    const auto m = P.mass();
-    const auto kind = P.kind();
-    const auto x = P.position();
+    const auto p = c[p_];
+    const auto rho = c[rho_];
+    const auto m = c[m_];
+    const auto kind = c[kind_];
+    const auto x = c[x_];
     boundaries::ObjectLoads<D> loads(motion_.centres());
-    for (std::size_t a = 0; a + 1 < offset_.size() && a < P.size(); ++a) {
+    for (std::size_t a = 0; a + 1 < offset_.size() && a < c.size(); ++a) {
       if (kind[a] != kFluid) continue;
       const double pa = p[a] / rho[a], scale = m[a];
       for (std::size_t k = offset_[a]; k < offset_[a + 1]; ++k) {
@@ -564,6 +577,11 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
   std::vector<Pair> pairs_;
   ScalarField gamma_, gamma_flux_;
   VectorField grad_gamma_, gamma_x_;
+  Reading<VectorField> x_, u_, grad_in_;
+  Reading<ScalarField> p_, rho_, m_, gamma_in_;
+  Reading<KindColumn> kind_;
+  Writing<ScalarField> gamma_out_, flux_out_, drho_;
+  Writing<VectorField> grad_out_, xprev_out_, acc_, x_out_, u_out_;
   bool initialised_ = false, check_due_ = false;
   long checked_step_ = -1;
   double last_drift_ = 0, last_min_gamma_ = 1;

@@ -51,12 +51,31 @@ Eigen::Vector3d WallObjectMotion<D>::angular(const Eigen::Matrix3d& inertia,
 
 template <int D>
 void WallObjectMotion<D>::update(const ParticleStore<D>& p, bool check_rigid) {
-  const auto x = p.position();
-  const auto u = p.velocity();
-  const auto a = p.acceleration();
-  const auto id = p.id();
-  const auto kind = p.kind();
-  const auto group = p.group();
+  fit(p.position(), p.velocity(), p.acceleration(), p.id(), p.kind(), p.group(), check_rigid);
+}
+
+template <int D>
+void WallObjectMotion<D>::declare_reads(StageBuilder<D>& stage, bool accelerations) {
+  accelerations_ = accelerations;
+  x_ = stage.reads(field::position, kWall);
+  u_ = stage.reads(field::velocity, kWall);
+  if (accelerations) a_ = stage.reads(field::acceleration, kWall);
+  id_ = stage.reads(field::id);
+  kind_ = stage.reads(field::kind);
+  group_ = stage.reads(field::group);
+}
+
+template <int D>
+void WallObjectMotion<D>::update(const StepContext<D>& c, bool check_rigid) {
+  fit(c[x_], c[u_], accelerations_ ? c[a_] : std::span<const Vec<D>>(), c[id_], c[kind_], c[group_],
+      check_rigid);
+}
+
+template <int D>
+void WallObjectMotion<D>::fit(std::span<const Vec<D>> x, std::span<const Vec<D>> u,
+                              std::span<const Vec<D>> a, std::span<const std::uint64_t> id,
+                              std::span<const std::uint8_t> kind,
+                              std::span<const std::uint32_t> group, bool check_rigid) {
   const std::size_t objects = pose_.size();
   // Centroid, mean velocity and acceleration; whether anything moved.
   std::vector<std::size_t> count(objects, 0);
@@ -64,7 +83,8 @@ void WallObjectMotion<D>::update(const ParticleStore<D>& p, bool check_rigid) {
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (kind[i] != kWall || group[i] >= objects) continue;
     Pose& q = pose_[group[i]];
-    q.c += x[i], q.v += u[i], q.a += a[i];
+    q.c += x[i], q.v += u[i];
+    if (!a.empty()) q.a += a[i];
     q.moving = q.moving || x[i] != reference_[id[i]] || u[i] != Vec<D>::Zero();
     ++count[group[i]];
   }
@@ -102,8 +122,8 @@ void WallObjectMotion<D>::update(const ParticleStore<D>& p, bool check_rigid) {
     if constexpr (D == 2) q.omega.x() = q.omega.y() = 0;
     mu[g].setZero();
   }
-  // alpha from a - a_c - omega x (omega x r).
-  for (std::size_t i = 0; i < x.size(); ++i) {
+  // alpha from a - a_c - omega x (omega x r) (without accelerations: alpha = 0).
+  for (std::size_t i = 0; i < (a.empty() ? 0 : x.size()); ++i) {
     if (kind[i] != kWall || group[i] >= objects || !pose_[group[i]].moving) continue;
     const Pose& q = pose_[group[i]];
     const Vec<D> r = x[i] - q.c;

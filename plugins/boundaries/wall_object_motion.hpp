@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "flumen/component.hpp"
 #include "flumen/particle_store.hpp"
 
 namespace flumen::boundaries {
@@ -29,6 +30,10 @@ class WallObjectMotion {
   // Fits the motion of every object to the current wall particles; with `check_rigid`,
   // throws when an object's particle velocities are not those of a rigid body.
   void update(const ParticleStore<D>& p, bool check_rigid = true);
+  // The same inside a stage: declare_reads() on the stage's builder first. Without
+  // `accelerations` the fit leaves a and alpha at zero (acceleration_at() is then 0).
+  void declare_reads(StageBuilder<D>& stage, bool accelerations = true);
+  void update(const StepContext<D>& c, bool check_rigid = true);
 
   // The point X of object g at t = 0, now.
   Vec<D> to_world(std::uint32_t g, const Vec<D>& X) const {
@@ -74,8 +79,17 @@ class WallObjectMotion {
   // The least-squares omega with sum_i r_i x (w x r_i) = sum_i r_i x q_i.
   static Eigen::Vector3d angular(const Eigen::Matrix3d& inertia, const Eigen::Vector3d& moment);
 
+  void fit(std::span<const Vec<D>> x, std::span<const Vec<D>> u, std::span<const Vec<D>> a,
+           std::span<const std::uint64_t> id, std::span<const std::uint8_t> kind,
+           std::span<const std::uint32_t> group, bool check_rigid);
+
   std::string owner_;
   std::vector<Pose> pose_;
+  Reading<VectorField> x_, u_, a_;
+  bool accelerations_ = true;
+  Reading<IdColumn> id_;
+  Reading<KindColumn> kind_;
+  Reading<GroupColumn> group_;
   std::vector<Vec<D>> reference_;  // by particle id (ids are 0..n-1); walls only
 };
 

@@ -21,19 +21,19 @@ template <int D>
 void add_wall_rest_state(SetupContext<D>& s) {
   s.claim_wall_state();
   const double rho0 = s.constants().density;
-  s.add_stage({"wall_rest_state",
-               Phase::state,
-               {"kind", "density@wall", "pressure@wall"},
-               {"density@wall", "pressure@wall"},
-               {},
-               [rho0](StepContext<D>& c) {
-                 auto rho = c.particles.density();
-                 auto p = c.particles.pressure();
-                 const auto kind = c.particles.kind();
-                 for_each_particle(rho.size(), [&](std::size_t i) {
-                   if (kind[i] == kWall) rho[i] = rho0, p[i] = 0;
-                 });
-               }});
+  auto st = s.add_stage({.name = "wall_rest_state", .phase = Phase::state});
+  const auto kinds = st.reads(field::kind);
+  // Declared as updates (as in wave 1) so that the plan's order stays as it was.
+  const auto density = st.updates(field::density, kWall);
+  const auto pressure = st.updates(field::pressure, kWall);
+  st.run([rho0, kinds, density, pressure](StepContext<D>& c) {
+    const auto rho = c[density];
+    const auto p = c[pressure];
+    const auto kind = c[kinds];
+    for_each_particle(rho.size(), [&](std::size_t i) {
+      if (kind[i] == kWall) rho[i] = rho0, p[i] = 0;
+    });
+  });
 }
 
 // Sends a fluid particle that crossed a wall surface back: mirrors it across the

@@ -24,41 +24,41 @@ class ArtificialStressMonaghan2000 final : public Component<D> {
     const auto& c = s.constants();
     inv_w_dp_ = 1.0 / s.kernel().value(c.spacing, c.smoothing_length);
     stress_ = s.particles().add_scalar("artificial_stress", s.component_name());
-    s.add_stage({"artificial_stress_coefficient",
-                 Phase::state,
-                 {"pressure@fluid", "density@fluid", "kind"},
-                 {"artificial_stress"},
-                 {},
-                 [this](StepContext<D>& c) { coefficients(c); }});
-    s.add_stage({"artificial_stress",
-                 Phase::rates,
-                 {"position", "mass", "kind", "artificial_stress"},
-                 {},
-                 {"acceleration@fluid"},
-                 [this](StepContext<D>& c) { run(c); }});
+    auto coefficient =
+        s.add_stage({.name = "artificial_stress_coefficient", .phase = Phase::state});
+    p_ = coefficient.reads(field::pressure, kFluid);
+    rho_ = coefficient.reads(field::density, kFluid);
+    kind_ = coefficient.reads(field::kind);
+    stress_out_ = coefficient.writes(stress_);
+    coefficient.run([this](StepContext<D>& c) { coefficients(c); });
+    auto st = s.add_stage({.name = "artificial_stress", .phase = Phase::rates});
+    x_ = st.reads(field::position);
+    m_ = st.reads(field::mass);
+    kind_ = st.reads(field::kind);
+    stress_in_ = st.reads(stress_);
+    a_ = st.accumulates(field::acceleration, kFluid);
+    st.run([this](StepContext<D>& c) { run(c); });
   }
 
  private:
   void coefficients(StepContext<D>& c) const {
-    auto& P = c.particles;
-    const auto p = P.pressure();
-    const auto rho = P.density();
-    const auto kind = P.kind();
-    auto R = P.scalar(stress_);
-    for_each_particle(P.size(), [&](std::size_t i) {
+    const auto p = c[p_];
+    const auto rho = c[rho_];
+    const auto kind = c[kind_];
+    const auto R = c[stress_out_];
+    for_each_particle(c.size(), [&](std::size_t i) {
       const double q = p[i] / (rho[i] * rho[i]);
       R[i] = kind[i] != kFluid ? 0.0 : (q < 0 ? -eps_neg_ * q : eps_pos_ * q);
     });
   }
   void run(StepContext<D>& c) const {
-    auto& P = c.particles;
-    const auto x = P.position();
-    const auto m = P.mass();
-    const auto kind = P.kind();
-    const auto R = P.scalar(stress_);
-    auto a = P.acceleration();
+    const auto x = c[x_];
+    const auto m = c[m_];
+    const auto kind = c[kind_];
+    const auto R = c[stress_in_];
+    const auto a = c[a_];
     const auto& nl = c.neighbours;
-    for_each_particle(P.size(), [&](std::size_t i) {
+    for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       Vec<D> sum = Vec<D>::Zero();
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
@@ -73,6 +73,11 @@ class ArtificialStressMonaghan2000 final : public Component<D> {
   double eps_neg_, eps_pos_, n_;
   double inv_w_dp_ = 0;
   ScalarField stress_;
+  Reading<VectorField> x_;
+  Reading<ScalarField> p_, rho_, m_, stress_in_;
+  Reading<KindColumn> kind_;
+  Writing<ScalarField> stress_out_;
+  Writing<VectorField> a_;
 };
 
 }  // namespace

@@ -30,15 +30,15 @@ class InterpolationProbe final : public Component<D> {
   void setup(SetupContext<D>& s) override {
     h_ = s.constants().smoothing_length;
     w0_ = s.kernel().value(0, h_);
-    s.add_stage({"interpolation_test",
-                 Phase::observe,
-                 {"position", "density", "mass", "kind"},
-                 {},
-                 {},
-                 [this](StepContext<D>& c) {
-                   if (!done_) measure(c);
-                   done_ = true;
-                 }});
+    auto st = s.add_stage({.name = "interpolation_test", .phase = Phase::observe});
+    x_ = st.reads(field::position);
+    rho_ = st.reads(field::density);
+    m_ = st.reads(field::mass);
+    kind_ = st.reads(field::kind);
+    st.run([this](StepContext<D>& c) {
+      if (!done_) measure(c);
+      done_ = true;
+    });
     const char* names[4] = {"value_l2_interior", "value_l2_edge", "gradient_l2_interior",
                             "gradient_l2_edge"};
     for (int k = 0; k < 4; ++k) s.add_summary_figure(names[k], [this, k] { return figures_[k]; });
@@ -46,13 +46,12 @@ class InterpolationProbe final : public Component<D> {
 
  private:
   void measure(const StepContext<D>& c) {
-    const auto& P = c.particles;
-    const auto x = P.position();
-    const auto m = P.mass();
-    const auto rho = P.density();
-    const auto kind = P.kind();
+    const auto x = c[x_];
+    const auto m = c[m_];
+    const auto rho = c[rho_];
+    const auto kind = c[kind_];
     const auto& nl = c.neighbours;
-    const std::size_t n = P.size();
+    const std::size_t n = c.size();
     std::vector<double> V(n), f(n);
     Vec<D> lo, hi;
     for (int k = 0; k < D; ++k) lo[k] = min_[k], hi[k] = max_[k];
@@ -97,6 +96,9 @@ class InterpolationProbe final : public Component<D> {
   std::vector<double> min_, max_;
   double band_, min_determinant_, h_ = 0, w0_ = 0;
   bool done_ = false;
+  Reading<VectorField> x_;
+  Reading<ScalarField> rho_, m_;
+  Reading<KindColumn> kind_;
   std::array<double, 4> figures_ = {NAN, NAN, NAN, NAN};
 };
 

@@ -37,14 +37,15 @@ class KernelGradientCorrection final : public Component<D> {
     const double full = D == 2 ? std::numbers::pi * support * support
                                : 4.0 / 3.0 * std::numbers::pi * std::pow(support, 3);
     min_neighbours_ = static_cast<std::size_t>(std::ceil(neighbour_fraction_ * full));
-    const auto fields = gradient_correction_fields<D>();
-    for (int r = 0; r < D; ++r) rows_[r] = P.add_vector(fields[r], s.component_name());
-    s.add_stage({"kernel_gradient_correction",
-                 Phase::state,
-                 {"position", "density", "mass", "kind"},
-                 fields,
-                 {},
-                 [this](StepContext<D>& c) { compute(c); }});
+    for (int r = 0; r < D; ++r)
+      rows_[r] = P.add_vector(kGradientCorrectionRows[r], s.component_name());
+    auto st = s.add_stage({.name = "kernel_gradient_correction", .phase = Phase::state});
+    x_ = st.reads(field::position);
+    rho_ = st.reads(field::density);
+    m_ = st.reads(field::mass);
+    kind_ = st.reads(field::kind);
+    for (int r = 0; r < D; ++r) rows_out_[r] = st.writes(rows_[r]);
+    st.run([this](StepContext<D>& c) { compute(c); });
     s.add_summary_figure("fallbacks", [this] { return double(fallbacks_); });
     s.add_summary_figure("fallbacks_max_per_evaluation", [this] { return double(most_); });
     s.add_summary_figure("evaluations", [this] { return double(evaluations_); });
@@ -52,24 +53,23 @@ class KernelGradientCorrection final : public Component<D> {
 
  private:
   void compute(StepContext<D>& c) {
-    auto& P = c.particles;
-    const auto x = P.position();
-    const auto m = P.mass();
-    const auto rho = P.density();
-    const auto kind = P.kind();
+    const auto x = c[x_];
+    const auto m = c[m_];
+    const auto rho = c[rho_];
+    const auto kind = c[kind_];
     // Scratch grows once; no allocation while the particle count stays.
-    volume_.resize(P.size());
-    if (fluid_only_) mask_.resize(P.size());
-    for_each_particle(P.size(), [&](std::size_t i) {
+    volume_.resize(c.size());
+    if (fluid_only_) mask_.resize(c.size());
+    for_each_particle(c.size(), [&](std::size_t i) {
       volume_[i] = m[i] / rho[i];
       if (fluid_only_) mask_[i] = kind[i] == kFluid;
     });
     std::array<std::span<Vec<D>>, D> rows;
-    for (int r = 0; r < D; ++r) rows[r] = P.vector(rows_[r]);
+    for (int r = 0; r < D; ++r) rows[r] = c[rows_out_[r]];
     const std::span<const std::uint8_t> include =
         fluid_only_ ? std::span<const std::uint8_t>(mask_) : std::span<const std::uint8_t>();
     std::atomic<long> fallbacks{0};
-    for_each_particle(P.size(), [&](std::size_t i) {
+    for_each_particle(c.size(), [&](std::size_t i) {
       using Matrix = Eigen::Matrix<double, D, D>;
       Matrix L = Matrix::Identity();
       if (kind[i] == kFluid &&
@@ -87,6 +87,10 @@ class KernelGradientCorrection final : public Component<D> {
   std::size_t min_neighbours_ = 0;
   bool fluid_only_;
   std::array<VectorField, D> rows_;
+  std::array<Writing<VectorField>, D> rows_out_;
+  Reading<VectorField> x_;
+  Reading<ScalarField> rho_, m_;
+  Reading<KindColumn> kind_;
   std::vector<double> volume_;
   std::vector<std::uint8_t> mask_;
   long fallbacks_ = 0, most_ = 0, evaluations_ = 0;

@@ -31,31 +31,34 @@ class ParticleShiftingLind2012 final : public Component<D> {
     auto& P = s.particles();
     gradient_ = P.add_vector("concentration_gradient", s.component_name());
     divergence_ = P.add_scalar("position_divergence", s.component_name(), D);
-    s.add_stage({"shifting_gradient",
-                 Phase::rates,
-                 {"position", "density", "mass", "kind"},
-                 {"concentration_gradient", "position_divergence"},
-                 {},
-                 [this](StepContext<D>& c) { gradients(c); }});
-    s.add_stage({"particle_shifting",
-                 Phase::post_step,
-                 {"velocity", "kind", "concentration_gradient", "position_divergence"},
-                 {"position"},
-                 {},
-                 [this](StepContext<D>& c) { shift(c); }});
+    auto gradient = s.add_stage({.name = "shifting_gradient", .phase = Phase::rates});
+    x_ = gradient.reads(field::position);
+    rho_ = gradient.reads(field::density);
+    m_ = gradient.reads(field::mass);
+    kind_ = gradient.reads(field::kind);
+    grad_out_ = gradient.writes(gradient_);
+    div_out_ = gradient.writes(divergence_);
+    gradient.run([this](StepContext<D>& c) { gradients(c); });
+    // x_i += dr_i: an update of the fluid positions.
+    auto st = s.add_stage({.name = "particle_shifting", .phase = Phase::post_step});
+    u_ = st.reads(field::velocity);
+    kind_ = st.reads(field::kind);
+    grad_in_ = st.reads(gradient_);
+    div_in_ = st.reads(divergence_);
+    x_out_ = st.updates(field::position, kFluid);
+    st.run([this](StepContext<D>& c) { shift(c); });
   }
 
  private:
   void gradients(StepContext<D>& c) const {
-    auto& P = c.particles;
-    const auto x = P.position();
-    const auto m = P.mass();
-    const auto rho = P.density();
-    const auto kind = P.kind();
-    auto grad = P.vector(gradient_);
-    auto div = P.scalar(divergence_);
+    const auto x = c[x_];
+    const auto m = c[m_];
+    const auto rho = c[rho_];
+    const auto kind = c[kind_];
+    const auto grad = c[grad_out_];
+    const auto div = c[div_out_];
     const auto& nl = c.neighbours;
-    for_each_particle(P.size(), [&](std::size_t i) {
+    for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       Vec<D> g = Vec<D>::Zero();
       double d = 0;
@@ -71,14 +74,13 @@ class ParticleShiftingLind2012 final : public Component<D> {
     });
   }
   void shift(StepContext<D>& c) {
-    auto& P = c.particles;
-    auto x = P.position();
-    const auto u = P.velocity();
-    const auto kind = P.kind();
-    const auto grad = P.vector(gradient_);
-    const auto div = P.scalar(divergence_);
+    const auto x = c[x_out_];
+    const auto u = c[u_];
+    const auto kind = c[kind_];
+    const auto grad = c[grad_in_];
+    const auto div = c[div_in_];
     const double scale = a_ * h_ * c.dt;
-    for_each_particle(P.size(), [&](std::size_t i) {
+    for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       Vec<D> dr = -(scale * u[i].norm()) * grad[i];
       if (div[i] < threshold_) {
@@ -95,6 +97,11 @@ class ParticleShiftingLind2012 final : public Component<D> {
   double h_ = 0;
   VectorField gradient_;
   ScalarField divergence_;
+  Reading<VectorField> x_, u_, grad_in_;
+  Reading<ScalarField> rho_, m_, div_in_;
+  Reading<KindColumn> kind_;
+  Writing<VectorField> grad_out_, x_out_;
+  Writing<ScalarField> div_out_;
 };
 
 }  // namespace

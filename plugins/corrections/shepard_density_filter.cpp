@@ -19,25 +19,23 @@ class ShepardDensityFilter final : public Component<D> {
   explicit ShepardDensityFilter(const Parameters& p) : interval_(p.integer("interval")) {}
   void setup(SetupContext<D>& s) override {
     w0_ = s.kernel().value(0, s.constants().smoothing_length);
-    s.add_stage({"shepard_density_filter",
-                 Phase::state,
-                 {"density@fluid", "mass", "kind"},
-                 {"density@fluid"},
-                 {},
-                 [this](StepContext<D>& c) { filter(c); }});
+    auto st = s.add_stage({.name = "shepard_density_filter", .phase = Phase::state});
+    rho_ = st.updates(field::density, kFluid);
+    m_ = st.reads(field::mass);
+    kind_ = st.reads(field::kind);
+    st.run([this](StepContext<D>& c) { filter(c); });
   }
 
  private:
   void filter(StepContext<D>& c) {
     if (c.step == 0 || c.step % interval_ != 0 || c.step == last_step_) return;
     last_step_ = c.step;
-    auto& P = c.particles;
-    auto rho = P.density();
-    const auto m = P.mass();
-    const auto kind = P.kind();
+    const auto rho = c[rho_];
+    const auto m = c[m_];
+    const auto kind = c[kind_];
     const auto& nl = c.neighbours;
-    filtered_.resize(P.size());  // grows once; no allocation per step after that
-    for_each_particle(P.size(), [&](std::size_t i) {
+    filtered_.resize(c.size());  // grows once; no allocation per step after that
+    for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       double sm = m[i] * w0_, sv = m[i] / rho[i] * w0_;
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
@@ -48,7 +46,7 @@ class ShepardDensityFilter final : public Component<D> {
       }
       filtered_[i] = sm / sv;
     });
-    for_each_particle(P.size(), [&](std::size_t i) {
+    for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] == kFluid) rho[i] = filtered_[i];
     });
   }
@@ -56,6 +54,9 @@ class ShepardDensityFilter final : public Component<D> {
   double w0_ = 0;
   long last_step_ = -1;
   std::vector<double> filtered_;
+  Writing<ScalarField> rho_;
+  Reading<ScalarField> m_;
+  Reading<KindColumn> kind_;
 };
 
 }  // namespace

@@ -15,25 +15,26 @@ class XsphVelocitySmoothing final : public Component<D> {
  public:
   explicit XsphVelocitySmoothing(const Parameters& p) : eps_(p.number("epsilon")) {}
   void setup(SetupContext<D>& s) override {
-    s.add_stage({"xsph",
-                 Phase::post_step,
-                 {"velocity", "density", "mass", "kind"},
-                 {"position"},
-                 {},
-                 [this](StepContext<D>& c) { move(c); }});
+    // x_i += eps dt sum_j ...: an update of the fluid positions (it reads x_i).
+    auto st = s.add_stage({.name = "xsph", .phase = Phase::post_step});
+    u_ = st.reads(field::velocity);
+    rho_ = st.reads(field::density);
+    m_ = st.reads(field::mass);
+    kind_ = st.reads(field::kind);
+    x_ = st.updates(field::position, kFluid);
+    st.run([this](StepContext<D>& c) { move(c); });
   }
 
  private:
   void move(StepContext<D>& c) const {
-    auto& P = c.particles;
-    auto x = P.position();
-    const auto u = P.velocity();
-    const auto rho = P.density();
-    const auto m = P.mass();
-    const auto kind = P.kind();
+    const auto x = c[x_];
+    const auto u = c[u_];
+    const auto rho = c[rho_];
+    const auto m = c[m_];
+    const auto kind = c[kind_];
     const auto& nl = c.neighbours;
     const double scale = eps_ * c.dt;
-    for_each_particle(P.size(), [&](std::size_t i) {
+    for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       Vec<D> sum = Vec<D>::Zero();
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
@@ -45,6 +46,10 @@ class XsphVelocitySmoothing final : public Component<D> {
     });
   }
   double eps_;
+  Reading<VectorField> u_;
+  Reading<ScalarField> rho_, m_;
+  Reading<KindColumn> kind_;
+  Writing<VectorField> x_;
 };
 
 }  // namespace

@@ -26,26 +26,26 @@ class DensityDiffusion final : public Component<D> {
     c0_ = s.eos().reference_sound_speed();
     rho0_ = c.density;
     g_up_ = -c.gravity[D - 1];
-    s.add_stage({"density_diffusion",
-                 Phase::rates,
-                 {"position", "density", "mass", "kind"},
-                 {},
-                 {"density_rate@fluid"},
-                 [this](StepContext<D>& c) { run(c); }});
+    auto st = s.add_stage({.name = "density_diffusion", .phase = Phase::rates});
+    x_ = st.reads(field::position);
+    rho_ = st.reads(field::density);
+    m_ = st.reads(field::mass);
+    kind_ = st.reads(field::kind);
+    drho_ = st.accumulates(field::density_rate, kFluid);
+    st.run([this](StepContext<D>& c) { run(c); });
   }
 
  private:
   void run(StepContext<D>& c) const {
-    auto& P = c.particles;
-    const auto x = P.position();
-    const auto rho = P.density();
-    const auto m = P.mass();
-    const auto kind = P.kind();
-    auto drho = P.density_rate();
+    const auto x = c[x_];
+    const auto rho = c[rho_];
+    const auto m = c[m_];
+    const auto kind = c[kind_];
+    const auto drho = c[drho_];
     const auto& nl = c.neighbours;
     const double coef = 2 * delta_ * h_ * c0_, eta2 = 0.01 * h_ * h_;
     const double hydro = hydrostatic_ ? rho0_ * g_up_ / (c0_ * c0_) : 0.0;
-    for_each_particle(P.size(), [&](std::size_t i) {
+    for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       double sum = 0;
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
@@ -62,6 +62,10 @@ class DensityDiffusion final : public Component<D> {
   double delta_;
   bool hydrostatic_;
   double h_ = 0, c0_ = 0, rho0_ = 0, g_up_ = 0;
+  Reading<VectorField> x_;
+  Reading<ScalarField> rho_, m_;
+  Reading<KindColumn> kind_;
+  Writing<ScalarField> drho_;
 };
 
 }  // namespace

@@ -20,16 +20,20 @@ class ContinuityEquation final : public Component<D> {
         exclude_walls_(p.string("walls") == "exclude"),
         corrected_(p.boolean("gradient_correction")) {}
   void setup(SetupContext<D>& s) override {
-    std::vector<std::string> reads = {"position", "velocity", "mass", "density", "kind"};
-    if (corrected_)
-      for (const auto& f : gradient_correction_fields<D>()) reads.push_back(f);
-    s.add_stage(
-        {"continuity", Phase::rates, reads, {}, {"density_rate"}, [this](StepContext<D>& c) {
-           if (corrected_)
-             run<true>(c);
-           else
-             run<false>(c);
-         }});
+    auto st = s.add_stage({.name = "continuity", .phase = Phase::rates});
+    x_ = st.reads(field::position);
+    u_ = st.reads(field::velocity);
+    m_ = st.reads(field::mass);
+    rho_ = st.reads(field::density);
+    kind_ = st.reads(field::kind);
+    drho_ = st.accumulates(field::density_rate);
+    if (corrected_) correction_rows_ = read_gradient_correction(st);
+    st.run([this](StepContext<D>& c) {
+      if (corrected_)
+        run<true>(c);
+      else
+        run<false>(c);
+    });
   }
 
  private:
@@ -38,17 +42,16 @@ class ContinuityEquation final : public Component<D> {
   // of a linear field is then exact, at a free surface too.
   template <bool Corrected>
   void run(StepContext<D>& c) const {
-    auto& P = c.particles;
-    const auto x = P.position();
-    const auto u = P.velocity();
-    const auto m = P.mass();
-    const auto rho = P.density();
-    const auto kind = P.kind();
-    auto drho = P.density_rate();
+    const auto x = c[x_];
+    const auto u = c[u_];
+    const auto m = c[m_];
+    const auto rho = c[rho_];
+    const auto kind = c[kind_];
+    const auto drho = c[drho_];
     const auto& nl = c.neighbours;
     std::optional<GradientCorrectionView<D>> correction;
-    if constexpr (Corrected) correction.emplace(P);
-    for_each_particle(P.size(), [&](std::size_t i) {
+    if constexpr (Corrected) correction.emplace(c, correction_rows_);
+    for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       Eigen::Matrix<double, D, D> Lt;
       if constexpr (Corrected) Lt = correction->matrix(i).transpose();
@@ -64,6 +67,11 @@ class ContinuityEquation final : public Component<D> {
       drho[i] += density_ratio_ ? rho[i] * sum : sum;
     });
   }
+  Reading<VectorField> x_, u_;
+  Reading<ScalarField> m_, rho_;
+  Reading<KindColumn> kind_;
+  Writing<ScalarField> drho_;
+  GradientCorrectionRows<D> correction_rows_;
   bool density_ratio_, exclude_walls_, corrected_;
 };
 

@@ -20,16 +20,20 @@ class MomentumEquation final : public Component<D> {
         exclude_walls_(p.string("walls") == "exclude"),
         corrected_(p.boolean("gradient_correction")) {}
   void setup(SetupContext<D>& s) override {
-    std::vector<std::string> reads = {"position", "pressure", "density", "mass", "kind"};
-    if (corrected_)
-      for (const auto& f : gradient_correction_fields<D>()) reads.push_back(f);
-    s.add_stage(
-        {"pressure_gradient", Phase::rates, reads, {}, {"acceleration"}, [this](StepContext<D>& c) {
-           if (corrected_)
-             run<true>(c);
-           else
-             run<false>(c);
-         }});
+    auto st = s.add_stage({.name = "pressure_gradient", .phase = Phase::rates});
+    x_ = st.reads(field::position);
+    p_ = st.reads(field::pressure);
+    rho_ = st.reads(field::density);
+    m_ = st.reads(field::mass);
+    kind_ = st.reads(field::kind);
+    a_ = st.accumulates(field::acceleration);
+    if (corrected_) correction_rows_ = read_gradient_correction(st);
+    st.run([this](StepContext<D>& c) {
+      if (corrected_)
+        run<true>(c);
+      else
+        run<false>(c);
+    });
   }
 
  private:
@@ -38,17 +42,16 @@ class MomentumEquation final : public Component<D> {
   // of Bonet & Lok 1999, sect. 3; PHYSICS.md 2.10 offers it as an option).
   template <bool Corrected>
   void run(StepContext<D>& c) const {
-    auto& P = c.particles;
-    const auto x = P.position();
-    const auto p = P.pressure();
-    const auto m = P.mass();
-    const auto rho = P.density();
-    const auto kind = P.kind();
-    auto a = P.acceleration();
+    const auto x = c[x_];
+    const auto p = c[p_];
+    const auto m = c[m_];
+    const auto rho = c[rho_];
+    const auto kind = c[kind_];
+    const auto a = c[a_];
     const auto& nl = c.neighbours;
     std::optional<GradientCorrectionView<D>> correction;
-    if constexpr (Corrected) correction.emplace(P);
-    for_each_particle(P.size(), [&](std::size_t i) {
+    if constexpr (Corrected) correction.emplace(c, correction_rows_);
+    for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       Eigen::Matrix<double, D, D> Li;
       if constexpr (Corrected) Li = correction->matrix(i);
@@ -68,6 +71,11 @@ class MomentumEquation final : public Component<D> {
       a[i] -= sum;
     });
   }
+  Reading<VectorField> x_;
+  Reading<ScalarField> p_, rho_, m_;
+  Reading<KindColumn> kind_;
+  Writing<VectorField> a_;
+  GradientCorrectionRows<D> correction_rows_;
   bool symmetric_, exclude_walls_, corrected_;
 };
 

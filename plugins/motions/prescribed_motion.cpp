@@ -67,12 +67,15 @@ class PrescribedMotion final : public Component<D> {
       ++count;
     }
     if (count == 0) throw InputError("/object: '" + object_ + "' has no particles");
-    s.add_stage({"motion:" + object_,
-                 Phase::boundary_motion,
-                 {"position@wall", "motion_reference_position", "group"},
-                 {"position@wall", "velocity@wall", "acceleration@wall"},
-                 {},
-                 [this](StepContext<D>& c) { run(c); }});
+    // Declared as an update of the wall positions (not a plain write) so that motions of
+    // other objects, which write other wall particles, may share the phase.
+    auto st = s.add_stage({.name = "motion:" + object_, .phase = Phase::boundary_motion});
+    x_ = st.updates(field::position, kWall);
+    ref_ = st.reads(reference_);
+    group_in_ = st.reads(field::group);
+    u_ = st.writes(field::velocity, kWall);
+    acc_ = st.writes(field::acceleration, kWall);
+    st.run([this](StepContext<D>& c) { run(c); });
   }
 
  private:
@@ -107,13 +110,12 @@ class PrescribedMotion final : public Component<D> {
     const double angle = omega.norm() * s;
     Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
     if (angle > 0) R = Eigen::AngleAxisd(angle, omega.normalized()).toRotationMatrix();
-    auto& P = c.particles;
-    auto x = P.position();
-    auto u = P.velocity();
-    auto acc = P.acceleration();
-    const auto ref = P.vector(reference_);
-    const auto group = P.group();
-    for_each_particle(P.size(), [&](std::size_t i) {
+    const auto x = c[x_];
+    const auto u = c[u_];
+    const auto acc = c[acc_];
+    const auto ref = c[ref_];
+    const auto group = c[group_in_];
+    for_each_particle(c.size(), [&](std::size_t i) {
       if (group[i] != group_) return;
       Eigen::Vector3d r0 = Eigen::Vector3d::Zero();
       for (int k = 0; k < D; ++k) r0[k] = ref[i][k] - c0_[k];
@@ -133,6 +135,9 @@ class PrescribedMotion final : public Component<D> {
   Vec<D> v_, a_, c0_;
   std::uint32_t group_ = 0;
   VectorField reference_;
+  Writing<VectorField> x_, u_, acc_;
+  Reading<VectorField> ref_;
+  Reading<GroupColumn> group_in_;
 };
 
 }  // namespace

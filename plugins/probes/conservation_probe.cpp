@@ -27,32 +27,32 @@ class ConservationProbe final : public Component<D> {
     for (int k = 0; k < D; ++k) columns.push_back(std::string("min_") + "xyz"[k]);
     for (int k = 0; k < D; ++k) columns.push_back(std::string("max_") + "xyz"[k]);
     probe_ = s.add_probe_output(name_, columns);
-    s.add_stage({"conservation:" + name_,
-                 Phase::observe,
-                 {"position", "velocity", "density", "mass", "kind"},
-                 {},
-                 {},
-                 [this](StepContext<D>& c) {
-                   if (!clock_.due(c.time)) return;
-                   const auto row = sample(c);
-                   c.write_probe(probe_, row);
-                 }});
+    auto st = s.add_stage({.name = "conservation:" + name_, .phase = Phase::observe});
+    x_ = st.reads(field::position);
+    u_ = st.reads(field::velocity);
+    rho_ = st.reads(field::density);
+    m_ = st.reads(field::mass);
+    kind_ = st.reads(field::kind);
+    st.run([this](StepContext<D>& c) {
+      if (!clock_.due(c.time)) return;
+      const auto row = sample(c);
+      c.write_probe(probe_, row);
+    });
   }
 
  private:
   std::vector<double> sample(const StepContext<D>& c) const {
-    const auto& P = c.particles;
-    const auto x = P.position();
-    const auto u = P.velocity();
-    const auto rho = P.density();
-    const auto m = P.mass();
-    const auto kind = P.kind();
+    const auto x = c[x_];
+    const auto u = c[u_];
+    const auto rho = c[rho_];
+    const auto m = c[m_];
+    const auto kind = c[kind_];
     const Vec<D> g = c.constants.template gravity_vector<D>();
     const double rho0 = c.constants.density;
     double mass = 0, kinetic = 0, potential = 0, elastic = 0, deviation = 0;
     Vec<D> momentum = Vec<D>::Zero(), lo = Vec<D>::Constant(INFINITY),
            hi = Vec<D>::Constant(-INFINITY);
-    for (std::size_t i = 0; i < P.size(); ++i) {
+    for (std::size_t i = 0; i < c.size(); ++i) {
       if (kind[i] != kFluid) continue;
       mass += m[i];
       momentum += m[i] * u[i];
@@ -75,6 +75,9 @@ class ConservationProbe final : public Component<D> {
   double interval_;
   SampleClock clock_{interval_};
   int probe_ = -1;
+  Reading<VectorField> x_, u_;
+  Reading<ScalarField> rho_, m_;
+  Reading<KindColumn> kind_;
 };
 
 }  // namespace

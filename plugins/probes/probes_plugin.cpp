@@ -27,17 +27,19 @@ class FrontProbe final : public Component<D> {
     if (axis_ >= D) throw InputError("/axis: \"z\" is not an axis of a 2D scene");
     half_dp_ = 0.5 * s.constants().spacing;
     probe_ = s.add_probe_output(name_, {"x_front"});
-    s.add_stage(
-        {"front:" + name_, Phase::observe, {"position", "kind"}, {}, {}, [this](StepContext<D>& c) {
-           if (!clock_.due(c.time)) return;
-           const auto x = c.particles.position();
-           const auto kind = c.particles.kind();
-           const double front = reduce_max(x.size(), -INFINITY, [&](std::size_t i) {
-             return kind[i] == kFluid ? x[i][axis_] : -INFINITY;
-           });
-           const double v = front - origin_ + half_dp_;
-           c.write_probe(probe_, std::span<const double>(&v, 1));
-         }});
+    auto st = s.add_stage({.name = "front:" + name_, .phase = Phase::observe});
+    const auto position = st.reads(field::position);
+    const auto kinds = st.reads(field::kind);
+    st.run([this, position, kinds](StepContext<D>& c) {
+      if (!clock_.due(c.time)) return;
+      const auto x = c[position];
+      const auto kind = c[kinds];
+      const double front = reduce_max(x.size(), -INFINITY, [&](std::size_t i) {
+        return kind[i] == kFluid ? x[i][axis_] : -INFINITY;
+      });
+      const double v = front - origin_ + half_dp_;
+      c.write_probe(probe_, std::span<const double>(&v, 1));
+    });
   }
 
  private:
@@ -72,16 +74,18 @@ class WallForceProbe final : public Component<D> {
     if (D == 2) columns.insert(columns.end(), {"tz", "cx", "cy"});
     if (D == 3) columns.insert(columns.end(), {"tx", "ty", "tz", "cx", "cy", "cz"});
     probe_ = s.add_probe_output(name_.empty() ? "force_" + object_ : name_, columns);
-    s.add_stage({"wall_force:" + object_,
-                 Phase::observe,
-                 {"position", "pressure", "density", "mass", "kind", "group"},
-                 {},
-                 {},
-                 [this](StepContext<D>& c) {
-                   if (!clock_.due(c.time)) return;
-                   const auto row = loads(c);
-                   c.write_probe(probe_, row);
-                 }});
+    auto st = s.add_stage({.name = "wall_force:" + object_, .phase = Phase::observe});
+    x_ = st.reads(field::position);
+    p_ = st.reads(field::pressure);
+    rho_ = st.reads(field::density);
+    m_ = st.reads(field::mass);
+    kind_ = st.reads(field::kind);
+    group_in_ = st.reads(field::group);
+    st.run([this](StepContext<D>& c) {
+      if (!clock_.due(c.time)) return;
+      const auto row = loads(c);
+      c.write_probe(probe_, row);
+    });
   }
 
  private:
@@ -89,26 +93,25 @@ class WallForceProbe final : public Component<D> {
   // (32), and torque T = sum_k (x_k - c) x f_k about `centre` (default: the centroid of
   // the object's wall particles now), written with the centre.
   std::vector<double> loads(StepContext<D>& c) const {
-    const auto& P = c.particles;
-    const auto x = P.position();
-    const auto p = P.pressure();
-    const auto rho = P.density();
-    const auto m = P.mass();
-    const auto kind = P.kind();
-    const auto group = P.group();
+    const auto x = c[x_];
+    const auto p = c[p_];
+    const auto rho = c[rho_];
+    const auto m = c[m_];
+    const auto kind = c[kind_];
+    const auto group = c[group_in_];
     const auto& nl = c.neighbours;
     Vec<D> centre = Vec<D>::Zero();
     if (!centre_.empty()) {
       for (int d = 0; d < D; ++d) centre[d] = centre_[d];
     } else {
       std::size_t count = 0;
-      for (std::size_t k = 0; k < P.size(); ++k)
+      for (std::size_t k = 0; k < c.size(); ++k)
         if (group[k] == group_ && kind[k] == kWall) centre += x[k], ++count;
       if (count > 0) centre /= double(count);
     }
     Vec<D> total = Vec<D>::Zero();  // sequential: a fixed summation order
     Eigen::Vector3d torque = Eigen::Vector3d::Zero();
-    for (std::size_t k = 0; k < P.size(); ++k) {
+    for (std::size_t k = 0; k < c.size(); ++k) {
       if (group[k] != group_ || kind[k] != kWall) continue;
       const double pk = p[k] / (rho[k] * rho[k]);
       Vec<D> fk = Vec<D>::Zero();
@@ -133,6 +136,10 @@ class WallForceProbe final : public Component<D> {
   std::uint32_t group_ = 0;
   SampleClock clock_{interval_};
   int probe_ = -1;
+  Reading<VectorField> x_;
+  Reading<ScalarField> p_, rho_, m_;
+  Reading<KindColumn> kind_;
+  Reading<GroupColumn> group_in_;
 };
 
 // Pressure sensor: the Shepard interpolation of the fluid pressure at a point,
@@ -156,33 +163,33 @@ class PressureProbe final : public Component<D> {
     probe_ = s.add_probe_output(name_, {"p", "kernel_sum"});
     radius_ = s.constants().support_radius;
     h_ = s.constants().smoothing_length;
-    s.add_stage({"pressure:" + name_,
-                 Phase::observe,
-                 {"position", "pressure", "density", "mass", "kind"},
-                 {},
-                 {},
-                 [this](StepContext<D>& c) {
-                   if (!clock_.due(c.time)) return;
-                   const auto& P = c.particles;
-                   const auto x = P.position();
-                   const auto p = P.pressure();
-                   const auto rho = P.density();
-                   const auto m = P.mass();
-                   const auto kind = P.kind();
-                   double sw = 0, swp = 0;  // sequential: a fixed summation order
-                   for (std::size_t f = 0; f < P.size(); ++f) {
-                     if (kind[f] != kFluid) continue;
-                     Vec<D> d = x[f] - point_;
-                     c.constants.minimum_image(d);  // periodic domains
-                     const double r = d.norm();
-                     if (r >= radius_) continue;
-                     const double wv = c.kernel.value(r, h_) * m[f] / rho[f];
-                     sw += wv;
-                     swp += wv * p[f];
-                   }
-                   const double values[2] = {sw >= threshold_ ? swp / sw : 0.0, sw};
-                   c.write_probe(probe_, values);
-                 }});
+    auto st = s.add_stage({.name = "pressure:" + name_, .phase = Phase::observe});
+    x_ = st.reads(field::position);
+    p_ = st.reads(field::pressure);
+    rho_ = st.reads(field::density);
+    m_ = st.reads(field::mass);
+    kind_ = st.reads(field::kind);
+    st.run([this](StepContext<D>& c) {
+      if (!clock_.due(c.time)) return;
+      const auto x = c[x_];
+      const auto p = c[p_];
+      const auto rho = c[rho_];
+      const auto m = c[m_];
+      const auto kind = c[kind_];
+      double sw = 0, swp = 0;  // sequential: a fixed summation order
+      for (std::size_t f = 0; f < c.size(); ++f) {
+        if (kind[f] != kFluid) continue;
+        Vec<D> d = x[f] - point_;
+        c.constants.minimum_image(d);  // periodic domains
+        const double r = d.norm();
+        if (r >= radius_) continue;
+        const double wv = c.kernel.value(r, h_) * m[f] / rho[f];
+        sw += wv;
+        swp += wv * p[f];
+      }
+      const double values[2] = {sw >= threshold_ ? swp / sw : 0.0, sw};
+      c.write_probe(probe_, values);
+    });
   }
 
  private:
@@ -192,6 +199,9 @@ class PressureProbe final : public Component<D> {
   double radius_ = 0, h_ = 0;
   SampleClock clock_{interval_};
   int probe_ = -1;
+  Reading<VectorField> x_;
+  Reading<ScalarField> p_, rho_, m_;
+  Reading<KindColumn> kind_;
 };
 
 }  // namespace

@@ -24,12 +24,15 @@ class ArtificialViscosityMonaghan1992 final : public Component<D> {
     h_ = s.constants().smoothing_length;
     c0_ = s.eos().reference_sound_speed();
     rate_ = s.particles().add_scalar("viscous_rate", s.component_name());
-    s.add_stage({"artificial_viscosity",
-                 Phase::rates,
-                 {"position", "velocity", "density", "mass", "kind"},
-                 {"viscous_rate"},
-                 {"acceleration"},
-                 [this](StepContext<D>& c) { run(c); }});
+    auto st = s.add_stage({.name = "artificial_viscosity", .phase = Phase::rates});
+    x_ = st.reads(field::position);
+    u_ = st.reads(field::velocity);
+    rho_ = st.reads(field::density);
+    m_ = st.reads(field::mass);
+    kind_ = st.reads(field::kind);
+    rate_out_ = st.writes(rate_);
+    a_ = st.accumulates(field::acceleration);
+    st.run([this](StepContext<D>& c) { run(c); });
     s.add_time_step_limit("viscous-acoustic", [this](const ParticleStore<D>& P) {
       const auto r = P.scalar(rate_);
       const double mu = reduce_max(r.size(), 0.0, [&](std::size_t i) { return r[i]; });
@@ -39,17 +42,16 @@ class ArtificialViscosityMonaghan1992 final : public Component<D> {
 
  private:
   void run(StepContext<D>& c) const {
-    auto& P = c.particles;
-    const auto x = P.position();
-    const auto u = P.velocity();
-    const auto m = P.mass();
-    const auto rho = P.density();
-    const auto kind = P.kind();
-    auto a = P.acceleration();
-    auto rate = P.scalar(rate_);
+    const auto x = c[x_];
+    const auto u = c[u_];
+    const auto m = c[m_];
+    const auto rho = c[rho_];
+    const auto kind = c[kind_];
+    const auto a = c[a_];
+    const auto rate = c[rate_out_];
     const auto& nl = c.neighbours;
     const double eta2 = 0.01 * h_ * h_;
-    for_each_particle(P.size(), [&](std::size_t i) {
+    for_each_particle(c.size(), [&](std::size_t i) {
       rate[i] = 0;
       if (kind[i] != kFluid) return;
       Vec<D> sum = Vec<D>::Zero();
@@ -74,6 +76,11 @@ class ArtificialViscosityMonaghan1992 final : public Component<D> {
   bool walls_;
   double h_ = 0, c0_ = 0;
   ScalarField rate_;
+  Reading<VectorField> x_, u_;
+  Reading<ScalarField> rho_, m_;
+  Reading<KindColumn> kind_;
+  Writing<ScalarField> rate_out_;
+  Writing<VectorField> a_;
 };
 
 }  // namespace

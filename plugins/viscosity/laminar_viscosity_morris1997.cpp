@@ -24,21 +24,21 @@ class LaminarViscosityMorris1997 final : public Component<D> {
     h_ = s.constants().smoothing_length;
     if (no_slip_) {
       wall_velocity_ = s.particles().add_vector("viscous_wall_velocity", s.component_name());
-      s.add_stage({"viscous_wall_velocity",
-                   Phase::state,
-                   {"velocity", "kind"},
-                   {"viscous_wall_velocity"},
-                   {},
-                   [this](StepContext<D>& c) { extrapolate(c); }});
+      auto wall = s.add_stage({.name = "viscous_wall_velocity", .phase = Phase::state});
+      u_ = wall.reads(field::velocity);
+      kind_ = wall.reads(field::kind);
+      uw_out_ = wall.writes(wall_velocity_);
+      wall.run([this](StepContext<D>& c) { extrapolate(c); });
     }
-    std::vector<std::string> reads = {"position", "velocity", "density", "mass", "kind"};
-    if (no_slip_) reads.push_back("viscous_wall_velocity");
-    s.add_stage({"laminar_viscosity",
-                 Phase::rates,
-                 reads,
-                 {},
-                 {"acceleration@fluid"},
-                 [this](StepContext<D>& c) { run(c); }});
+    auto st = s.add_stage({.name = "laminar_viscosity", .phase = Phase::rates});
+    x_ = st.reads(field::position);
+    u_ = st.reads(field::velocity);
+    rho_ = st.reads(field::density);
+    m_ = st.reads(field::mass);
+    kind_ = st.reads(field::kind);
+    if (no_slip_) uw_ = st.reads(wall_velocity_);
+    a_ = st.accumulates(field::acceleration, kFluid);
+    st.run([this](StepContext<D>& c) { run(c); });
     s.add_time_step_limit("viscous diffusion",
                           [this](const ParticleStore<D>&) { return 0.125 * h_ * h_ / nu_; });
   }
@@ -46,12 +46,11 @@ class LaminarViscosityMorris1997 final : public Component<D> {
  private:
   // 2 u_w - u~_w for every wall particle (u_w where it has no fluid neighbour).
   void extrapolate(StepContext<D>& c) const {
-    auto& P = c.particles;
-    const auto u = P.velocity();
-    const auto kind = P.kind();
-    auto uw = P.vector(wall_velocity_);
+    const auto u = c[u_];
+    const auto kind = c[kind_];
+    const auto uw = c[uw_out_];
     const auto& nl = c.neighbours;
-    for_each_particle(P.size(), [&](std::size_t w) {
+    for_each_particle(c.size(), [&](std::size_t w) {
       if (kind[w] != kWall) return;
       double sum_w = 0;
       Vec<D> sum_u = Vec<D>::Zero();
@@ -65,17 +64,16 @@ class LaminarViscosityMorris1997 final : public Component<D> {
     });
   }
   void run(StepContext<D>& c) const {
-    auto& P = c.particles;
-    const auto x = P.position();
-    const auto u = P.velocity();
-    const auto m = P.mass();
-    const auto rho = P.density();
-    const auto kind = P.kind();
-    auto a = P.acceleration();
+    const auto x = c[x_];
+    const auto u = c[u_];
+    const auto m = c[m_];
+    const auto rho = c[rho_];
+    const auto kind = c[kind_];
+    const auto a = c[a_];
     const auto& nl = c.neighbours;
-    const auto uw = no_slip_ ? P.vector(wall_velocity_) : std::span<const Vec<D>>();
+    const auto uw = no_slip_ ? c[uw_] : std::span<const Vec<D>>();
     const double eta2 = 0.01 * h_ * h_;
-    for_each_particle(P.size(), [&](std::size_t i) {
+    for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       Vec<D> sum = Vec<D>::Zero();
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
@@ -94,6 +92,10 @@ class LaminarViscosityMorris1997 final : public Component<D> {
   bool no_slip_;
   double h_ = 0;
   VectorField wall_velocity_;
+  Reading<VectorField> x_, u_, uw_;
+  Reading<ScalarField> rho_, m_;
+  Reading<KindColumn> kind_;
+  Writing<VectorField> uw_out_, a_;
 };
 
 }  // namespace

@@ -30,15 +30,19 @@ class ThrowingComponent final : public Component<D> {
   void setup(SetupContext<D>& s) override {
     if (where_ == "setup") throw_kind(error_, where_);
     probe_ = s.add_probe_output("throwing_" + where_, {"step"});
-    s.add_stage({"throwing_observer", Phase::observe, {"kind"}, {}, {}, [this](StepContext<D>& c) {
-                   if (where_ == "observe" && c.step >= at_step_) throw_kind(error_, where_);
-                   const double v = static_cast<double>(c.step);
-                   c.write_probe(probe_, std::span<const double>(&v, 1));
-                 }});
-    s.add_stage({"throwing_rates", Phase::rates, {"kind"}, {}, {}, [this](StepContext<D>& c) {
-                   step_ = c.step;
-                   if (where_ == "rates" && c.step >= at_step_) throw_kind(error_, where_);
-                 }});
+    auto observer = s.add_stage({.name = "throwing_observer", .phase = Phase::observe});
+    observer.reads(field::kind);
+    observer.run([this](StepContext<D>& c) {
+      if (where_ == "observe" && c.step >= at_step_) throw_kind(error_, where_);
+      const double v = static_cast<double>(c.step);
+      c.write_probe(probe_, std::span<const double>(&v, 1));
+    });
+    auto rates = s.add_stage({.name = "throwing_rates", .phase = Phase::rates});
+    rates.reads(field::kind);
+    rates.run([this](StepContext<D>& c) {
+      step_ = c.step;
+      if (where_ == "rates" && c.step >= at_step_) throw_kind(error_, where_);
+    });
     s.add_time_step_limit("throwing_limit", [this](const ParticleStore<D>&) {
       if (where_ == "time_step_limit" && step_ >= at_step_) throw_kind(error_, where_);
       return 1e30;

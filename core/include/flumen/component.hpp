@@ -5,6 +5,8 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "flumen/cell_linked_list.hpp"
@@ -25,14 +27,38 @@ inline constexpr int kPhaseCount = 6;
 const char* to_string(Phase phase);
 
 template <int D>
-struct StepContext;
+class StepContext;
 
-// One unit of work in a phase, with the fields it reads and writes. `accumulates`
-// lists fields it adds into (several stages may accumulate into one field). A field
-// may be qualified by particle kind, "pressure@wall": it then overlaps only
-// "pressure" and "pressure@wall". Per field, the core runs plain writers first, then
-// stages that update it (list it in reads and writes) or accumulate into it, then
-// plain readers; two plain writers of overlapping fields in a phase are an error.
+// The columns every particle has besides the registered fields.
+struct KindColumn {};   // ParticleKind as a byte: kFluid, kWall
+struct IdColumn {};     // fixed number of the particle for the whole run
+struct GroupColumn {};  // index of the geometry object it came from
+
+// The core's own fields and columns, as a stage declares them: stage.reads(field::position).
+namespace field {
+inline constexpr VectorField position{0}, velocity{1}, acceleration{2};
+inline constexpr ScalarField density{0}, pressure{1}, mass{2}, density_rate{3};
+inline constexpr KindColumn kind{};
+inline constexpr IdColumn id{};
+inline constexpr GroupColumn group{};
+}  // namespace field
+
+// What a stage may do with a field, as its declaration returned it; inside the stage,
+// c[handle] is the field's span: read-only for a Reading, writable for a Writing.
+template <class Field>
+struct Reading {
+  Field field;
+};
+template <class Field>
+struct Writing {
+  Field field;
+};
+
+// No restriction to a kind of particle (see StageBuilder).
+inline constexpr std::uint8_t kAnyKind = 0xff;
+
+// A stage as the core keeps it: the fields it declared (by name; "pressure@wall" is the
+// wall particles' part of "pressure") and its body. Built by a StageBuilder.
 template <int D>
 struct Stage {
   std::string name;
@@ -41,10 +67,115 @@ struct Stage {
   std::function<void(StepContext<D>&)> run;
 };
 
-// Everything a stage sees while it runs: spans are valid for this call only.
+// The name and phase of a new stage: s.add_stage({.name = "continuity", .phase = Phase::rates}).
+struct StageInfo {
+  std::string name;
+  Phase phase = Phase::rates;
+};
+
+// Declares what a stage does with each field; each declaration returns the handle through
+// which the stage reaches the field, so a stage touches only what it declared. Within a
+// phase the core runs, per field, plain writers first, then stages that update it or
+// accumulate into it (several may), then readers; two plain writers of overlapping
+// fields in one phase are an error. `only` restricts a declaration to the particles of
+// one kind (kFluid or kWall): writers of the fluid part and of the wall part of a field
+// then do not conflict.
 template <int D>
-struct StepContext {
-  ParticleStore<D>& particles;
+class StageBuilder {
+ public:
+  StageBuilder(Stage<D>& stage, const ParticleStore<D>& particles)
+      : stage_(&stage), particles_(&particles) {}
+
+  template <class Field>
+  Reading<Field> reads(Field f, std::uint8_t only = kAnyKind) {
+    stage_->reads.push_back(name_of(f, only));
+    return {f};
+  }
+  // A plain write: the stage sets the field (or its part) without reading it.
+  template <class Field>
+  Writing<Field> writes(Field f, std::uint8_t only = kAnyKind) {
+    static_assert(std::is_same_v<Field, ScalarField> || std::is_same_v<Field, VectorField>,
+                  "kind, id and group are the core's: a stage may only read them");
+    stage_->writes.push_back(name_of(f, only));
+    return {f};
+  }
+  // Reads and writes the field: after its plain writers, before its readers.
+  template <class Field>
+  Writing<Field> updates(Field f, std::uint8_t only = kAnyKind) {
+    reads(f, only);
+    return writes(f, only);
+  }
+  // Adds into the field (f[i] += ...): after its plain writers, before its readers.
+  template <class Field>
+  Writing<Field> accumulates(Field f, std::uint8_t only = kAnyKind) {
+    static_assert(std::is_same_v<Field, ScalarField> || std::is_same_v<Field, VectorField>,
+                  "kind, id and group are the core's: a stage may only read them");
+    stage_->accumulates.push_back(name_of(f, only));
+    return {f};
+  }
+  // A read of a vector field that another component registers, by name. If no named
+  // component provides it, the plan is refused with the field's name.
+  Reading<VectorField> reads_vector(const std::string& name, std::uint8_t only = kAnyKind) {
+    stage_->reads.push_back(name + suffix(only));
+    return {particles_->find_vector(name)};
+  }
+  // The stage's body, run once per phase call.
+  void run(std::function<void(StepContext<D>&)> body) { stage_->run = std::move(body); }
+
+ private:
+  static std::string suffix(std::uint8_t only) {
+    return only == kAnyKind ? "" : only == kFluid ? "@fluid" : "@wall";
+  }
+  std::string name_of(ScalarField f, std::uint8_t only) const {
+    return particles_->scalar_name(f) + suffix(only);
+  }
+  std::string name_of(VectorField f, std::uint8_t only) const {
+    return particles_->vector_name(f) + suffix(only);
+  }
+  static std::string name_of(KindColumn, std::uint8_t) { return "kind"; }
+  static std::string name_of(IdColumn, std::uint8_t) { return "id"; }
+  static std::string name_of(GroupColumn, std::uint8_t) { return "group"; }
+  Stage<D>* stage_;
+  const ParticleStore<D>* particles_;
+};
+
+// Everything a stage sees while it runs: the fields it declared (c[handle]; spans are
+// valid for this call only), the neighbours, the scene's constants, the clock.
+template <int D>
+class StepContext {
+ public:
+  StepContext(ParticleStore<D>& particles, const NeighbourList& neighbours,
+              const CellLinkedList<D>& cells, const SceneConstants& constants, const Kernel& kernel,
+              const EquationOfState& eos, double time, double dt, long step)
+      : neighbours(neighbours),
+        cells(cells),
+        constants(constants),
+        kernel(kernel),
+        eos(eos),
+        time(time),
+        dt(dt),
+        step(step),
+        particles_(particles) {}
+
+  std::size_t size() const { return particles_.size(); }
+  std::span<const Vec<D>> operator[](Reading<VectorField> h) const {
+    return std::as_const(particles_).vector(h.field);
+  }
+  std::span<Vec<D>> operator[](Writing<VectorField> h) const { return particles_.vector(h.field); }
+  std::span<const double> operator[](Reading<ScalarField> h) const {
+    return std::as_const(particles_).scalar(h.field);
+  }
+  std::span<double> operator[](Writing<ScalarField> h) const { return particles_.scalar(h.field); }
+  std::span<const std::uint8_t> operator[](Reading<KindColumn>) const {
+    return std::as_const(particles_).kind();
+  }
+  std::span<const std::uint64_t> operator[](Reading<IdColumn>) const {
+    return std::as_const(particles_).id();
+  }
+  std::span<const std::uint32_t> operator[](Reading<GroupColumn>) const {
+    return std::as_const(particles_).group();
+  }
+
   const NeighbourList& neighbours;
   // The bins of the last neighbour-list build: for_each_candidate(p) yields every
   // particle within the kernel support of any point p (and more), for point queries.
@@ -57,6 +188,9 @@ struct StepContext {
   long step = 0;
   // Writes one row to a probe file opened with SetupContext::add_probe_output.
   std::function<void(int probe, std::span<const double> values)> write_probe;
+
+ private:
+  ParticleStore<D>& particles_;
 };
 
 // What the integrator drives: rate evaluations and the time step.
@@ -95,7 +229,9 @@ class SetupContext {
   virtual void claim_wall_state() = 0;
   // The fluid-side surfaces of the wall objects at t = 0, as elements of about dp.
   virtual const std::vector<WallSurface<D>>& wall_surfaces() const = 0;
-  virtual void add_stage(Stage<D> stage) = 0;
+  // A new stage of this component: declare its fields on the returned builder, then
+  // give it its body with run(). The builder stays valid until setup() returns.
+  virtual StageBuilder<D> add_stage(StageInfo info) = 0;
   virtual void add_time_step_limit(std::string name, TimeStepLimit<D> limit) = 0;
   virtual void set_integrator(IntegratorFunction<D> integrator) = 0;
   // Opens probes/<name>.csv with a header "t,<columns>"; returns the probe index.

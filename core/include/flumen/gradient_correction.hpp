@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "flumen/component.hpp"
 #include "flumen/particle_store.hpp"
 #include "flumen/types.hpp"
 
@@ -15,19 +16,27 @@ namespace flumen {
 inline constexpr std::array<const char*, 3> kGradientCorrectionRows = {
     "gradient_correction_x", "gradient_correction_y", "gradient_correction_z"};
 
-// The field names a stage lists in its reads to use the correction.
+// The rows of L_i as one stage reads them.
 template <int D>
-std::vector<std::string> gradient_correction_fields() {
-  return std::vector<std::string>(kGradientCorrectionRows.begin(),
-                                  kGradientCorrectionRows.begin() + D);
+struct GradientCorrectionRows {
+  std::array<Reading<VectorField>, D> rows;
+};
+
+// Declares that the stage reads L_i: the scene must then name correction.kernel_gradient,
+// or the plan is refused naming the field it misses.
+template <int D>
+GradientCorrectionRows<D> read_gradient_correction(StageBuilder<D>& stage) {
+  GradientCorrectionRows<D> r;
+  for (int k = 0; k < D; ++k) r.rows[k] = stage.reads_vector(kGradientCorrectionRows[k]);
+  return r;
 }
 
 // L_i resolved for one stage call: corrected(i, g) = L_i g.
 template <int D>
 class GradientCorrectionView {
  public:
-  explicit GradientCorrectionView(const ParticleStore<D>& P) {
-    for (int r = 0; r < D; ++r) rows_[r] = P.vector(P.find_vector(kGradientCorrectionRows[r]));
+  GradientCorrectionView(const StepContext<D>& c, const GradientCorrectionRows<D>& r) {
+    for (int k = 0; k < D; ++k) rows_[k] = c[r.rows[k]];
   }
   Eigen::Matrix<double, D, D> matrix(std::size_t i) const {
     Eigen::Matrix<double, D, D> L;

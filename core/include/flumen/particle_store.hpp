@@ -41,6 +41,8 @@ class ParticleStore {
   bool has_field(const std::string& name) const;
   ScalarField find_scalar(const std::string& name) const;  // index -1 if absent
   VectorField find_vector(const std::string& name) const;
+  const std::string& scalar_name(ScalarField f) const { return scalar_names_[f.index]; }
+  const std::string& vector_name(VectorField f) const { return vector_names_[f.index]; }
 
   std::span<double> scalar(ScalarField f) { return scalars_[f.index]; }
   std::span<const double> scalar(ScalarField f) const { return scalars_[f.index]; }
