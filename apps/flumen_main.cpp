@@ -144,8 +144,12 @@ int cmd_plan(const Options& o) {
   const Plan p = sim->plan();
   std::printf("scene %s: valid, %dD, %zu fluid and %zu wall particles\n", scene.file.c_str(),
               scene.dimension, p.fluid_particles, p.wall_particles);
-  std::printf("h = %g m, support radius = %g m, reference sound speed = %g m/s\n\n",
+  std::printf("h = %g m, support radius = %g m, reference sound speed = %g m/s\n",
               p.smoothing_length, p.support_radius, p.sound_speed);
+  std::printf("walls (%s): wall particles %s the fluid's sums; viscosity %s with them\n\n",
+              p.walls_owner.empty() ? "no boundary component: the default" : p.walls_owner.c_str(),
+              p.wall_particles_in_sums ? "enter" : "stay out of",
+              p.viscous_wall_particles ? "no-slip" : "free-slip");
   std::printf("libraries loaded:\n");
   for (const auto& l : p.libraries) std::printf("  %s\n", l.c_str());
   std::printf("\ncomponents:\n");

@@ -38,6 +38,18 @@ ResolvedComponent resolve_component(const Scene& scene, const nlohmann::json& bl
                                    "the " + kind + " cannot be disabled; name another one"));
     c.enabled = block.at("enabled").get<bool>();
   }
+  for (const auto& r : c.entry->info.retired) {
+    if (!block.contains(r.key)) continue;
+    const auto& v = block.at(r.key);
+    if (r.value.empty())
+      throw InputError(
+          scene_error(scene.file, path + "/" + r.key,
+                      "'" + r.key + "' is no longer a key of " + c.name + ": " + r.replacement));
+    if (v.is_string() && v.get<std::string>() == r.value)
+      throw InputError(scene_error(scene.file, path + "/" + r.key,
+                                   "'" + r.value + "' is no longer a value of " + r.key + " (" +
+                                       c.name + "): " + r.replacement));
+  }
   c.params = validate_parameters(c.entry->info.schema, block, scene.file, path, c.name,
                                  scene.dimension, {"type", "enabled"});
   return c;

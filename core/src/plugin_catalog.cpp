@@ -133,6 +133,10 @@ PluginCatalog::PluginCatalog(const std::vector<std::string>& search_path) {
             s.vector_size = p.value("size", 0);
             e.info.schema.push_back(std::move(s));
           }
+          if (c.contains("retired"))
+            for (const auto& r : c.at("retired"))
+              e.info.retired.push_back({r.at("key").get<std::string>(), r.value("value", ""),
+                                        r.value("replacement", "")});
           if (const auto* other = find(e.info.name))
             throw InputError("component '" + e.info.name + "' is provided twice: by " +
                              other->library + " and by " + e.library);
@@ -254,6 +258,12 @@ std::string manifest_json(const LoadedLibrary& library) {
       if (!s.choices.empty()) p["choices"] = s.choices;
       if (s.type == ParameterType::vector) p["size"] = s.vector_size;
       c["parameters"].push_back(p);
+    }
+    if (!e.info.retired.empty()) {
+      c["retired"] = json::array();
+      for (const auto& r : e.info.retired)
+        c["retired"].push_back(
+            {{"key", r.key}, {"value", r.value}, {"replacement", r.replacement}});
     }
     j["components"].push_back(c);
   }

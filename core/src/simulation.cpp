@@ -32,8 +32,12 @@ using nlohmann::json;
 template <int D>
 class SimulationImpl<D>::Setup final : public SetupContext<D> {
  public:
-  Setup(SimulationImpl& sim, std::string name, std::string path)
-      : sim_(sim), name_(std::move(name)), path_(std::move(path)) {}
+  Setup(SimulationImpl& sim, std::string name, std::string path, std::string kind, int rank)
+      : sim_(sim),
+        name_(std::move(name)),
+        path_(std::move(path)),
+        kind_(std::move(kind)),
+        rank_(rank) {}
   ParticleStore<D>& particles() override { return sim_.particles_; }
   const SceneConstants& constants() const override { return sim_.constants_; }
   const Kernel& kernel() const override { return *sim_.kernel_; }
@@ -53,9 +57,20 @@ class SimulationImpl<D>::Setup final : public SetupContext<D> {
     sim_.wall_state_claimed_ = true;
     sim_.wall_state_owner_ = name_;
   }
+  void declare_walls(const WallTreatment& walls) override {
+    if (kind_ != "boundary")
+      throw InputError("only a boundary component declares how the walls act; " + name_ + " is a " +
+                       kind_ + " component");
+    if (!sim_.walls_owner_.empty())
+      throw InputError(name_ + " and " + sim_.walls_owner_ +
+                       " are both wall methods: name one boundary component");
+    sim_.walls_ = walls;
+    sim_.walls_owner_ = name_;
+  }
+  const WallTreatment& walls() const override { return sim_.walls_; }
   const std::vector<WallSurface<D>>& wall_surfaces() const override { return sim_.wall_surfaces_; }
   StageBuilder<D> add_stage(StageInfo info) override {
-    return sim_.new_stage(std::move(info), name_, path_);
+    return sim_.new_stage(std::move(info), name_, path_, rank_);
   }
   void add_time_step_limit(std::string name, TimeStepLimit<D> limit) override {
     sim_.limits_.push_back({name_ + ": " + name, path_, std::move(limit)});
@@ -84,7 +99,8 @@ class SimulationImpl<D>::Setup final : public SetupContext<D> {
 
  private:
   SimulationImpl& sim_;
-  std::string name_, path_;
+  std::string name_, path_, kind_;
+  int rank_;
 };
 
 template <int D>
@@ -196,7 +212,7 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
   // equation-of-state stage is added after the components (it skips walls whose
   // state a boundary component sets).
   {
-    auto st = new_stage({.name = "reset_rates", .phase = Phase::rates}, "core", "");
+    auto st = new_stage({.name = "reset_rates", .phase = Phase::rates}, "core", "", -2);
     const auto kind = st.reads(field::kind);
     const auto a = st.writes(field::acceleration, kFluid);
     const auto d = st.writes(field::density_rate);
@@ -212,9 +228,9 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
     });
   }
 
-  auto make = [&](const ResolvedComponent& c) {
+  auto make = [&](const ResolvedComponent& c, int rank) {
     const RegistryEntry& e = load(c, catalog);
-    Setup setup(*this, c.name, c.path);
+    Setup setup(*this, c.name, c.path, c.entry->info.kind, rank);
     try {
       if constexpr (D == 2)
         components_.push_back(e.make_2d(c.params));
@@ -225,15 +241,21 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
       rethrow_setup_error(file, c.path, c.name);
     }
   };
-  make(integ_c);
+  make(integ_c, -1);
   if (!integrator_)
     throw InputError(
         scene_error(file, "/integrator", integ_c.name + " did not provide an integrator"));
-  for (const auto& c : others) make(c);
+  // The boundary components first: they declare how the walls act, which the fluid,
+  // viscosity and correction components ask in their setup(). Stages are then planned in
+  // the scene's order of components (their rank), whatever the order of setup.
+  for (std::size_t k = 0; k < others.size(); ++k)
+    if (others[k].entry->info.kind == "boundary") make(others[k], static_cast<int>(k));
+  for (std::size_t k = 0; k < others.size(); ++k)
+    if (others[k].entry->info.kind != "boundary") make(others[k], static_cast<int>(k));
   const bool fluid_only = wall_state_claimed_;
   {
-    auto st =
-        new_stage({.name = "equation_of_state", .phase = Phase::state}, eos_c.name, eos_c.path);
+    auto st = new_stage({.name = "equation_of_state", .phase = Phase::state}, eos_c.name,
+                        eos_c.path, static_cast<int>(others.size()));
     const std::uint8_t only = fluid_only ? kFluid : kAnyKind;
     const auto density = st.reads(field::density, only);
     const auto kind = st.reads(field::kind);
@@ -310,11 +332,11 @@ void SimulationImpl<D>::choose_frame_fields() {
 
 template <int D>
 StageBuilder<D> SimulationImpl<D>::new_stage(StageInfo info, const std::string& component,
-                                             const std::string& path) {
+                                             const std::string& path, int rank) {
   Stage<D> stage;
   stage.name = std::move(info.name);
   stage.phase = info.phase;
-  stages_.push_back({std::move(stage), component, 0.0, path});
+  stages_.push_back({std::move(stage), component, 0.0, path, rank});
   return StageBuilder<D>(stages_.back().stage, particles_);
 }
 
@@ -325,6 +347,8 @@ void SimulationImpl<D>::order_stages() {
       throw InputError(scene_error(scene_.file, s.path.empty() ? "/" : s.path,
                                    "stage '" + s.stage.name + "' of " + s.component +
                                        " was declared without a body (StageBuilder::run)"));
+  std::stable_sort(stages_.begin(), stages_.end(),
+                   [](const StageEntry& a, const StageEntry& b) { return a.rank < b.rank; });
   std::vector<StageDeclaration> declared;
   for (const auto& s : stages_)
     declared.push_back({s.stage.name, s.component, s.stage.phase, s.stage.reads, s.stage.writes,
@@ -378,6 +402,9 @@ Plan SimulationImpl<D>::plan() const {
   p.smoothing_length = constants_.smoothing_length;
   p.support_radius = constants_.support_radius;
   p.sound_speed = eos_->reference_sound_speed();
+  p.walls_owner = walls_owner_;
+  p.wall_particles_in_sums = walls_.particles_in_sums;
+  p.viscous_wall_particles = walls_.viscous_wall_particles;
   return p;
 }
 

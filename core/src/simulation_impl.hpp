@@ -37,12 +37,14 @@ class SimulationImpl final : public Simulation {
     std::string component;
     double seconds = 0;
     std::string path;  // JSON pointer of the component's block ("" for the core)
+    int rank = 0;      // the component's place in the scene: ties in the plan follow it
   };
   class Setup;
 
   const RegistryEntry& load(const ResolvedComponent& c, const PluginCatalog& catalog);
   // A new stage of `component` (at JSON pointer `path`), declared through the builder.
-  StageBuilder<D> new_stage(StageInfo info, const std::string& component, const std::string& path);
+  StageBuilder<D> new_stage(StageInfo info, const std::string& component, const std::string& path,
+                            int rank);
   void order_stages();
   void choose_frame_fields();
   void report_start(const std::string& out, bool writes, long max_steps);
@@ -101,6 +103,8 @@ class SimulationImpl final : public Simulation {
   std::vector<WallSurface<D>> wall_surfaces_;
   bool wall_state_claimed_ = false;
   std::string wall_state_owner_;
+  WallTreatment walls_;
+  std::string walls_owner_;
   Vec<D> domain_lo_, domain_hi_;
   double end_time_ = 0, frame_interval_ = 0, progress_interval_ = 2;
   long max_steps_ = 0, reorder_interval_ = 1;

@@ -18,9 +18,11 @@ namespace {
 template <int D>
 class DummyBoundaryAdami2012 final : public Component<D> {
  public:
-  explicit DummyBoundaryAdami2012(const Parameters& p) : clamp_(p.boolean("clamp_negative")) {}
+  explicit DummyBoundaryAdami2012(const Parameters& p)
+      : clamp_(p.boolean("clamp_negative")), no_slip_(p.string("viscosity") == "no_slip") {}
   void setup(SetupContext<D>& s) override {
     s.claim_wall_state();
+    s.declare_walls({.particles_in_sums = true, .viscous_wall_particles = no_slip_});
     g_ = s.constants().template gravity_vector<D>();
     rho0_ = s.constants().density;
     auto st = s.add_stage({.name = "wall_pressure_extrapolation", .phase = Phase::state});
@@ -65,7 +67,7 @@ class DummyBoundaryAdami2012 final : public Component<D> {
       rho[w] = c.eos.density_of(pw);
     });
   }
-  bool clamp_;
+  bool clamp_, no_slip_;
   Vec<D> g_;
   double rho0_ = 1000;
   Reading<VectorField> x_, a_;
@@ -86,7 +88,10 @@ void register_dummy(Registry& registry) {
        "p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf] / sum_f W_wf,  rho_w = "
        "EOS^-1(p_w)\n"
        "(p_w = 0, rho_w = rho0 without fluid neighbours)",
-       {boolean("clamp_negative", false, "set negative extrapolated wall pressures to zero")}});
+       {boolean("clamp_negative", false, "set negative extrapolated wall pressures to zero"),
+        wall_viscosity("no_slip",
+                       "no_slip: viscous terms act between fluid and wall particles at the wall "
+                       "velocity; free_slip: not")}});
 }
 
 }  // namespace boundaries

@@ -14,8 +14,10 @@ namespace {
 template <int D>
 class DynamicBoundaryCrespo2007 final : public Component<D> {
  public:
-  explicit DynamicBoundaryCrespo2007(const Parameters&) {}
+  explicit DynamicBoundaryCrespo2007(const Parameters& p)
+      : no_slip_(p.string("viscosity") == "no_slip") {}
   void setup(SetupContext<D>& s) override {
+    s.declare_walls({.particles_in_sums = true, .viscous_wall_particles = no_slip_});
     rho0_ = s.constants().density;
     auto clamp = s.add_stage({.name = "wall_density_clamp", .phase = Phase::state});
     const auto kinds = clamp.reads(field::kind);
@@ -54,6 +56,7 @@ class DynamicBoundaryCrespo2007 final : public Component<D> {
   }
 
  private:
+  bool no_slip_;
   double rho0_ = 1000;
 };
 
@@ -70,7 +73,9 @@ void register_dynamic(Registry& registry) {
        "Crespo, Gomez-Gesteira & Dalrymple (2007) CMC 5(3):173; PHYSICS.md 5c",
        "D rho_w/Dt = sum_f m_f u_wf . grad_w W_wf,  rho_w >= rho0,  p_w = EOS(rho_w)\n"
        "wall particles keep their prescribed position and velocity",
-       {}});
+       {wall_viscosity("no_slip",
+                       "no_slip: viscous terms act between fluid and wall particles at the wall "
+                       "velocity; free_slip: not")}});
 }
 
 }  // namespace flumen::boundaries

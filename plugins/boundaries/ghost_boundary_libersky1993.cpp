@@ -26,7 +26,7 @@ template <int D>
 class GhostBoundaryLibersky1993 final : public Component<D> {
  public:
   explicit GhostBoundaryLibersky1993(const Parameters& p)
-      : no_slip_(p.string("velocity") == "no_slip"),
+      : no_slip_(p.string("viscosity") == "no_slip"),
         hydrostatic_(p.boolean("hydrostatic_pressure")),
         alpha_(p.number("alpha")),
         beta_(p.number("beta")),
@@ -38,6 +38,8 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
           "boundary.ghost does not support periodic domains yet (/domain/periodic); "
           "use boundary.dummy or boundary.dynamic");
     boundaries::add_wall_rest_state(s);
+    // The marker particles take no part in the fluid's sums: the ghosts are the wall.
+    s.declare_walls({.particles_in_sums = false, .viscous_wall_particles = false});
     const auto& c = s.constants();
     h_ = c.smoothing_length;
     dp_ = c.spacing;
@@ -359,8 +361,9 @@ void register_ghost(Registry& registry) {
        "ghost g of fluid particle j at a wall (normal n, distance d_j):\n"
        "x_g = x_j - 2 d_j n,  rho_g = rho_j,  m_g = m_j,  p_g = p_j - 2 d_j rho_j (g - a_w) . n\n"
        "free slip: u_g = u_j - 2 [(u_j - u_w) . n] n;  no slip: u_g = 2 u_w - u_j",
-       {choice("velocity", "free_slip", {"free_slip", "no_slip"},
-               "ghost velocity: mirrored normal component (free slip) or 2 u_w - u (no slip)"),
+       {wall_viscosity("free_slip",
+                       "ghost velocity: mirrored normal component (free_slip) or 2 u_w - u "
+                       "(no_slip)"),
         boolean("hydrostatic_pressure", true,
                 "ghost pressure p - 2 d rho (g - a_w).n; false: p_g = p"),
         number("alpha", 0, "-",
@@ -371,7 +374,8 @@ void register_ghost(Registry& registry) {
         number("force_interval", 0, "s",
                "write probes/ghost_wall_forces.csv (force, and torque about the centroid, on "
                "each wall object) at this interval; 0: off",
-               0, 1e9)}});
+               0, 1e9)},
+       {{"velocity", "", "renamed to \"viscosity\" (values free_slip, no_slip as before)"}}});
 }
 
 }  // namespace boundaries

@@ -31,9 +31,12 @@ class RepulsiveBoundaryMonaghanKajtar2009 final : public Component<D> {
       : k_(p.number("strength")),
         d_(p.number("offset")),
         kos_(p.string("form") == "kos1999"),
-        force_interval_(p.number("force_interval")) {}
+        force_interval_(p.number("force_interval")),
+        no_slip_(p.string("viscosity") == "no_slip") {}
   void setup(SetupContext<D>& s) override {
     boundaries::add_wall_rest_state(s);
+    // The wall particles are not SPH neighbours of the fluid; the force is the wall.
+    s.declare_walls({.particles_in_sums = false, .viscous_wall_particles = no_slip_});
     const auto& c = s.constants();
     h_ = c.smoothing_length;
     dp_ = c.spacing;
@@ -172,6 +175,7 @@ class RepulsiveBoundaryMonaghanKajtar2009 final : public Component<D> {
   double k_, d_;
   bool kos_;
   double force_interval_;
+  bool no_slip_;
   double h_ = 0, dp_ = 0, c0_ = 0;
   VectorField normal_;
   boundaries::WallObjectMotion<D> motion_;
@@ -206,6 +210,9 @@ void register_repulsive(Registry& registry) {
                "kajtar2009: radial force K/beta x/(r (r - d)) Phi(r); kos1999: normal force with "
                "a tangential factor, 0.02 c0^2 / y"),
         number("strength", 0, "m^2/s^2", "K of the force; 0: g H_max", 0, 1e9),
+        wall_viscosity("no_slip",
+                       "no_slip: viscous terms act between fluid and the wall particles at the "
+                       "wall velocity; free_slip: not"),
         number("offset", 0, "m", "d in x/(r (r - d)); 0: the original 1/r^2 form", 0, 1),
         number("force_interval", 0, "s",
                "write probes/repulsive_wall_forces.csv (force, and torque about the centroid, "

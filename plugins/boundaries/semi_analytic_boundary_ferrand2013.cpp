@@ -69,7 +69,7 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
         min_gamma_(p.number("min_gamma")),
         force_interval_(p.number("force_interval")),
         alpha_(p.number("alpha")),
-        no_slip_(p.boolean("no_slip")) {}
+        no_slip_(p.string("viscosity") == "no_slip") {}
 
   void setup(SetupContext<D>& s) override {
     if (s.constants().periodic())
@@ -85,6 +85,8 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
     c0_ = s.eos().reference_sound_speed();
     nu_ = alpha_ * h_ * c0_ / (2 * (D + 2));
     boundaries::add_wall_rest_state(s);
+    // The marker particles take no part in the fluid's sums: the faces are the wall.
+    s.declare_walls({.particles_in_sums = false, .viscous_wall_particles = false});
     std::size_t objects = 0;
     for (const auto& surface : s.wall_surfaces())
       objects = std::max<std::size_t>(objects, surface.group + 1);
@@ -615,9 +617,9 @@ void register_semi_analytic(Registry& registry) {
                "artificial viscosity alpha between fluid and wall elements (eq. 33, normal "
                "motion); use the value of viscosity.artificial",
                0, 10),
-        boolean("no_slip", true,
-                "add the no-slip wall viscous term with the viscosity of alpha "
-                "(nu = alpha h c0 / (2 (d + 2)))"),
+        wall_viscosity("no_slip",
+                       "no_slip: add the wall viscous term with the viscosity of alpha "
+                       "(nu = alpha h c0 / (2 (d + 2))); free_slip: not"),
         integer("check_interval", 20,
                 "steps between closed-form checks of the evolved gamma (drift written to "
                 "probes/semi_analytic_gamma.csv); 0: never",
@@ -627,7 +629,9 @@ void register_semi_analytic(Registry& registry) {
         number("force_interval", 0, "s",
                "write probes/semi_analytic_wall_forces.csv (force, and torque about the "
                "centroid, on each wall object) at this interval; 0: off",
-               0, 1e9)}});
+               0, 1e9)},
+       {{"no_slip", "",
+         "replaced by \"viscosity\": \"no_slip\" (true) or \"free_slip\" (false)"}}});
 }
 
 }  // namespace boundaries

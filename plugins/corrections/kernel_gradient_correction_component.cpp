@@ -29,9 +29,10 @@ class KernelGradientCorrection final : public Component<D> {
   explicit KernelGradientCorrection(const Parameters& p)
       : min_determinant_(p.number("min_determinant")),
         neighbour_fraction_(p.number("min_neighbour_fraction")),
-        fluid_only_(p.string("walls") == "exclude") {}
+        fluid_only_(false) {}
 
   void setup(SetupContext<D>& s) override {
+    fluid_only_ = !s.walls().particles_in_sums;  // as the fluid sums (the boundary decides)
     auto& P = s.particles();
     const double support = s.constants().support_radius / s.constants().spacing;
     const double full = D == 2 ? std::numbers::pi * support * support
@@ -118,10 +119,10 @@ void register_kernel_gradient(Registry& registry) {
         number("min_neighbour_fraction", 0.5, "-",
                "with fewer neighbours than this fraction of a full lattice support the "
                "particle keeps the uncorrected gradient (0: no such test)",
-               0, 1),
-        choice("walls", "include", {"include", "exclude"},
-               "wall particles in the sums for A (particle walls) or not (repulsive, ghost, "
-               "semi-analytic walls: match fluid.continuity)")}});
+               0, 1)},
+       {{"walls", "",
+         "the boundary component now decides whether wall particles enter the sums "
+         "(docs/scene-format.md, \"Choosing a wall method\"); remove the key"}}});
 }
 
 }  // namespace corrections

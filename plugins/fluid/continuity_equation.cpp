@@ -17,9 +17,12 @@ class ContinuityEquation final : public Component<D> {
  public:
   explicit ContinuityEquation(const Parameters& p)
       : density_ratio_(p.string("form") == "dualsphysics"),
-        exclude_walls_(p.string("walls") == "exclude"),
+        exclude_walls_(false),
         corrected_(p.boolean("gradient_correction")) {}
   void setup(SetupContext<D>& s) override {
+    // Wall particles are neighbours in the sum for particle walls only (the boundary
+    // component's decision).
+    exclude_walls_ = !s.walls().particles_in_sums;
     auto st = s.add_stage({.name = "continuity", .phase = Phase::rates});
     x_ = st.reads(field::position);
     u_ = st.reads(field::velocity);
@@ -88,11 +91,12 @@ void register_continuity(Registry& registry) {
        "gradient_correction: grad_i W_ij -> L_i grad_i W_ij (correction.kernel_gradient)",
        {choice("form", "seed", {"seed", "dualsphysics"},
                "seed: sum m_j u_ij.gradW; dualsphysics: sum m_j (rho_i/rho_j) u_ij.gradW"),
-        choice("walls", "include", {"include", "exclude"},
-               "include wall particles in the sum (particle walls) or not (repulsive walls)"),
         boolean("gradient_correction", false,
                 "use the corrected kernel gradient L_i grad W (needs the component "
-                "correction.kernel_gradient)")}});
+                "correction.kernel_gradient)")},
+       {{"walls", "",
+         "the boundary component now decides whether wall particles enter the sum "
+         "(docs/scene-format.md, \"Choosing a wall method\"); remove the key"}}});
 }
 
 }  // namespace flumen::fluid

@@ -17,9 +17,12 @@ class MomentumEquation final : public Component<D> {
  public:
   explicit MomentumEquation(const Parameters& p)
       : symmetric_(p.string("form") == "symmetric"),
-        exclude_walls_(p.string("walls") == "exclude"),
+        exclude_walls_(false),
         corrected_(p.boolean("gradient_correction")) {}
   void setup(SetupContext<D>& s) override {
+    // Wall particles are neighbours in the sum for particle walls only (the boundary
+    // component's decision).
+    exclude_walls_ = !s.walls().particles_in_sums;
     auto st = s.add_stage({.name = "pressure_gradient", .phase = Phase::rates});
     x_ = st.reads(field::position);
     p_ = st.reads(field::pressure);
@@ -92,11 +95,12 @@ void register_momentum(Registry& registry) {
        "gradient_correction: grad_i W_ij -> (L_i + L_j)/2 grad_i W_ij (antisymmetric in i, j)",
        {choice("form", "seed", {"seed", "symmetric"},
                "seed: p_i/rho_i^2 + p_j/rho_j^2; symmetric: (p_i + p_j)/(rho_i rho_j)"),
-        choice("walls", "include", {"include", "exclude"},
-               "include wall particles in the sum (particle walls) or not (repulsive walls)"),
         boolean("gradient_correction", false,
                 "use the symmetrised corrected gradient (L_i + L_j)/2 grad W (needs the "
-                "component correction.kernel_gradient)")}});
+                "component correction.kernel_gradient)")},
+       {{"walls", "",
+         "the boundary component now decides whether wall particles enter the sum "
+         "(docs/scene-format.md, \"Choosing a wall method\"); remove the key"}}});
 }
 
 }  // namespace flumen::fluid

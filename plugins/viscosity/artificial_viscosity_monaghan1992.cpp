@@ -17,10 +17,9 @@ template <int D>
 class ArtificialViscosityMonaghan1992 final : public Component<D> {
  public:
   explicit ArtificialViscosityMonaghan1992(const Parameters& p)
-      : alpha_(p.number("alpha")),
-        beta_(p.number("beta")),
-        walls_(p.string("walls") == "no_slip") {}
+      : alpha_(p.number("alpha")), beta_(p.number("beta")), walls_(true) {}
   void setup(SetupContext<D>& s) override {
+    walls_ = s.walls().viscous_wall_particles;  // no-slip with the wall particles or not
     h_ = s.constants().smoothing_length;
     c0_ = s.eos().reference_sound_speed();
     rate_ = s.particles().add_scalar("viscous_rate", s.component_name());
@@ -99,10 +98,10 @@ void register_artificial(Registry& registry) {
        "mu_ij = h u_ij . x_ij / (r_ij^2 + 0.01 h^2),  rho_ij = (rho_i + rho_j)/2",
        {number("alpha", 0.1, "-", "linear coefficient: 0.01 for waves, up to 0.1 for dam breaks", 0,
                1),
-        number("beta", 0, "-", "quadratic coefficient (0 for free-surface water)", 0, 2),
-        choice("walls", "no_slip", {"no_slip", "free_slip"},
-               "no_slip: also between fluid and wall particles (at the wall velocity); "
-               "free_slip: fluid pairs only")}});
+        number("beta", 0, "-", "quadratic coefficient (0 for free-surface water)", 0, 2)},
+       {{"walls", "",
+         "the boundary component's \"viscosity\" (no_slip or free_slip) now decides "
+         "this (docs/scene-format.md, \"Choosing a wall method\"); remove the key"}}});
 }
 
 }  // namespace flumen::viscosity

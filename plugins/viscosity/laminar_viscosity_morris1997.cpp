@@ -10,17 +10,17 @@ namespace {
 // Du_i/Dt += sum_j m_j (mu_i + mu_j)/(rho_i rho_j) (x_ij . grad_i W_ij)/(r_ij^2 + eta^2) u_ij
 // with mu = rho nu and eta^2 = 0.01 h^2 (Morris, Fox & Zhu 1997, eq. 8; PHYSICS.md 2.4);
 // x_ij . grad_i W_ij = F_ij r_ij^2 <= 0 drives u_i toward u_j, pair by pair
-// antisymmetric, so it conserves momentum. Walls "no_slip": a wall particle w enters
-// with the velocity 2 u_w - u~_w, u~_w = sum_f u_f W_wf / sum_f W_wf over fluid
-// neighbours (Adami, Hu & Adams 2012, eqs. 22-23), which extends the fluid velocity
-// antisymmetrically through the wall so that u = u_w on the wall surface; "free_slip":
+// antisymmetric, so it conserves momentum. No-slip walls (the boundary component's "viscosity"): a
+// wall particle w enters with the velocity 2 u_w - u~_w, u~_w = sum_f u_f W_wf / sum_f W_wf over
+// fluid neighbours (Adami, Hu & Adams 2012, eqs. 22-23), which extends the fluid velocity
+// antisymmetrically through the wall so that u = u_w on the wall surface; free slip:
 // fluid pairs only. Time-step limit dt <= 0.125 h^2 / nu (Morris et al. 1997, eq. 23).
 template <int D>
 class LaminarViscosityMorris1997 final : public Component<D> {
  public:
-  explicit LaminarViscosityMorris1997(const Parameters& p)
-      : nu_(p.number("nu")), no_slip_(p.string("walls") == "no_slip") {}
+  explicit LaminarViscosityMorris1997(const Parameters& p) : nu_(p.number("nu")), no_slip_(true) {}
   void setup(SetupContext<D>& s) override {
+    no_slip_ = s.walls().viscous_wall_particles;  // the boundary component's decision
     h_ = s.constants().smoothing_length;
     if (no_slip_) {
       wall_velocity_ = s.particles().add_vector("viscous_wall_velocity", s.component_name());
@@ -113,10 +113,10 @@ void register_laminar(Registry& registry) {
        "u_ij\n"
        "mu = rho nu; no-slip wall particle w: u = 2 u_w - sum_f u_f W_wf / sum_f W_wf\n"
        "dt <= 0.125 h^2 / nu",
-       {number("nu", 1e-6, "m^2/s", "kinematic viscosity (water at 20 C: 1.0e-6)", 0, 1e3),
-        choice("walls", "no_slip", {"no_slip", "free_slip"},
-               "no_slip: wall particles enter with 2 u_w - (Shepard mean of the fluid "
-               "velocity), so u = u_w on the wall; free_slip: fluid pairs only")}});
+       {number("nu", 1e-6, "m^2/s", "kinematic viscosity (water at 20 C: 1.0e-6)", 0, 1e3)},
+       {{"walls", "",
+         "the boundary component's \"viscosity\" (no_slip or free_slip) now decides "
+         "this (docs/scene-format.md, \"Choosing a wall method\"); remove the key"}}});
 }
 
 }  // namespace viscosity

@@ -113,18 +113,12 @@ TEST_P(DamBreakFront, SurgeFrontAgainstKoshizukaOka) {
 // semi-analytic one with its no-slip wall term (free slip: 4.3 %).
 INSTANTIATE_TEST_SUITE_P(
     WallMethods, DamBreakFront,
-    ::testing::Values(
-        FrontCase{"boundary.dummy", 0.10, "{}"},
-        FrontCase{"boundary.repulsive", 0.15,
-                  R"({"components/0/walls": "exclude", "components/1/walls": "exclude"})"},
-        FrontCase{"boundary.ghost", 0.10,
-                  R"({"components/0/walls": "exclude", "components/1/walls": "exclude",
-                      "components/2/walls": "free_slip", "geometry/1/layers": 1,
-                      "components/3/velocity": "no_slip"})"},
-        FrontCase{"boundary.semi_analytic", 0.10,
-                  R"({"components/0/walls": "exclude", "components/1/walls": "exclude",
-                      "components/2/walls": "free_slip", "geometry/1/layers": 1,
-                      "kernel/type": "kernel.wendland_c2",
+    ::testing::Values(FrontCase{"boundary.dummy", 0.10, "{}"},
+                      FrontCase{"boundary.repulsive", 0.15, "{}"},
+                      FrontCase{"boundary.ghost", 0.10,
+                                R"({"geometry/1/layers": 1, "components/3/viscosity": "no_slip"})"},
+                      FrontCase{"boundary.semi_analytic", 0.10,
+                                R"({"geometry/1/layers": 1, "kernel/type": "kernel.wendland_c2",
                       "discretisation/smoothing_ratio": 2})"}),
     [](const auto& info) {
       std::string n = info.param.wall_method;

@@ -62,8 +62,6 @@ TEST_P(DamBreakBuchner, PressureAtP1) {
   auto json = test::shipped_scene("dambreak2d_buchner.json");
   json["probes"] = nlohmann::json::array({json["probes"][0]});
   json["components"][4]["type"] = c.wall_method;
-  if (c.surface_walls || std::string(c.wall_method) == "boundary.repulsive")
-    json["components"][0]["walls"] = json["components"][1]["walls"] = "exclude";
   if (c.surface_walls) json["geometry"][1]["layers"] = 1;
   if (c.extra) {
     const auto extra = nlohmann::json::parse(c.extra);  // kept alive for items()
@@ -102,18 +100,17 @@ TEST_P(DamBreakBuchner, PressureAtP1) {
 // 0.52, ghost 1.87, semi-analytic 4.26 against 0.69), not asserted: measured arrival
 // +13.7 %, +10.9 %, +5.4 %, impulse -41 %, -42 %, -38 %. Repulsive walls (Kajtar form):
 // arrival +10 %, peak 0.44 (-35 %), impulse -37 % (Kos form: +17.5 %, 0.48, -31 %).
-INSTANTIATE_TEST_SUITE_P(WallMethods, DamBreakBuchner,
-                         ::testing::Values(BuchnerCase{"boundary.dummy", false, 0.05, 0.25, 0.30},
-                                           BuchnerCase{"boundary.dynamic", false, 0.16, -1, 0.45},
-                                           BuchnerCase{"boundary.repulsive", false, 0.14, -1, 0.45},
-                                           BuchnerCase{"boundary.ghost", true, 0.14, -1, 0.45,
-                                                       R"({"alpha": 0.02})"},
-                                           BuchnerCase{"boundary.semi_analytic", true, 0.08, -1,
-                                                       0.42, R"({"no_slip": false})"}),
-                         [](const auto& info) {
-                           std::string n = info.param.wall_method;
-                           return n.substr(n.find('.') + 1);
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    WallMethods, DamBreakBuchner,
+    ::testing::Values(BuchnerCase{"boundary.dummy", false, 0.05, 0.25, 0.30},
+                      BuchnerCase{"boundary.dynamic", false, 0.16, -1, 0.45},
+                      BuchnerCase{"boundary.repulsive", false, 0.14, -1, 0.45},
+                      BuchnerCase{"boundary.ghost", true, 0.14, -1, 0.45, R"({"alpha": 0.02})"},
+                      BuchnerCase{"boundary.semi_analytic", true, 0.08, -1, 0.42}),
+    [](const auto& info) {
+      std::string n = info.param.wall_method;
+      return n.substr(n.find('.') + 1);
+    });
 
 }  // namespace
 }  // namespace flumen

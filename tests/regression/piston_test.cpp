@@ -73,14 +73,8 @@ MovingWallRun run_moving_wall(const char* scene_name, const std::string& object,
                               const MovingWallCase& c) {
   auto json = test::shipped_scene(scene_name);
   json["components"][4]["type"] = c.wall_method;
-  if (c.force_file) {
-    json["components"][0]["walls"] = json["components"][1]["walls"] = "exclude";
-    json["components"][4]["force_interval"] = 0.002;
-  }
-  if (c.surface_walls) {
-    json["components"][2]["walls"] = "free_slip";
-    json["geometry"][1]["layers"] = 1;
-  }
+  if (c.force_file) json["components"][4]["force_interval"] = 0.002;
+  if (c.surface_walls) json["geometry"][1]["layers"] = 1;
   if (c.form) json["components"][4]["form"] = c.form;
   const test::SceneFile scene(json);
   PluginCatalog catalog({FLUMEN_PLUGIN_BUILD_DIR});

@@ -25,10 +25,8 @@ TEST_P(StillWater3D, HydrostaticAtRestAfterTwoSeconds) {
   auto json = test::shipped_scene("still_water3d.json");
   json["components"][4]["type"] = c.wall_method;
   const bool repulsive = c.repulsive_inset >= 0;
-  if (c.surface_walls || repulsive) {
-    json["components"][0]["walls"] = json["components"][1]["walls"] = "exclude";
-    json["components"][2]["walls"] = "free_slip";
-  }
+  // Free slip with the wall particles (ghost and semi-analytic walls are so by themselves).
+  if (repulsive) json["components"][4]["viscosity"] = "free_slip";
   if (c.surface_walls) json["geometry"][1]["layers"] = 1;
   if (repulsive) {
     const double d = c.repulsive_inset;

@@ -35,11 +35,10 @@ TEST_P(StillWater2D, HydrostaticAtRestAfterTwoSeconds) {
     json["components"].push_back({{"type", "correction.kernel_gradient"}});
     json["components"][0]["gradient_correction"] = true;
   }
-  if (c.exclude_walls || c.surface_walls)
-    json["components"][0]["walls"] = json["components"][1]["walls"] = "exclude";
+  // The wall method itself keeps its particles out of the sums (repulsive, ghost,
+  // semi-analytic walls) and out of the viscosity (ghost, semi-analytic).
   if (c.surface_walls) {
-    json["components"][2]["walls"] = "free_slip";  // the wall method supplies wall terms
-    json["geometry"][1]["layers"] = 1;             // wall particles only mark the tank
+    json["geometry"][1]["layers"] = 1;  // wall particles only mark the tank
   }
   // When it runs for 2 s of physical time,
   const auto s = test::run_to_snapshot(json);

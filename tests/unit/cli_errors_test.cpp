@@ -132,5 +132,65 @@ TEST(CliErrors, DuplicateComponentNameReportsBothLibraries) {
   EXPECT_NE(r.output.find("libflumen_kernels.so"), std::string::npos) << r.output;
 }
 
+TEST(CliErrors, RetiredWallKeysNameTheirReplacement) {
+  // Given the dam break with the wave-1 per-component wall flags, each is refused with the
+  // boundary component's decision named.
+  auto s = test::dambreak_scene();
+  s["components"][0]["walls"] = "exclude";
+  BadScene a(s);
+  expect_error(run_flumen("plan " + a.path),
+               a.path +
+                   ":/components/0/walls: 'walls' is no longer a key of fluid.continuity: "
+                   "the boundary component now decides whether wall particles enter the sum");
+  auto v = test::dambreak_scene();
+  v["components"][2]["walls"] = "free_slip";
+  BadScene b(v);
+  expect_error(run_flumen("plan " + b.path),
+               b.path +
+                   ":/components/2/walls: 'walls' is no longer a key of viscosity.artificial: "
+                   "the boundary component's \"viscosity\" (no_slip or free_slip)");
+  auto g = test::dambreak_scene();
+  g["components"][3] = {{"type", "boundary.ghost"}, {"velocity", "no_slip"}};
+  BadScene c(g);
+  expect_error(run_flumen("plan " + c.path),
+               c.path +
+                   ":/components/3/velocity: 'velocity' is no longer a key of boundary.ghost: "
+                   "renamed to \"viscosity\"");
+}
+
+TEST(CliErrors, OneWallDecisionPerSceneFromItsBoundaryComponent) {
+  // Given the dam break with each wall method, the plan states the one decision: wall
+  // particles in the fluid's sums for particle walls only, viscosity with the wall
+  // particles as the boundary's "viscosity" says (surface methods: never); and two wall
+  // methods in one scene are refused.
+  const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+      {"boundary.dummy", "enter", "no-slip"},
+      {"boundary.dynamic", "enter", "no-slip"},
+      {"boundary.repulsive", "stay out of", "no-slip"},
+      {"boundary.ghost", "stay out of", "free-slip"},
+  };
+  for (const auto& [method, sums, viscosity] : cases) {
+    auto s = test::dambreak_scene();
+    s["components"][3] = {{"type", method}};
+    BadScene b(s);
+    const auto r = run_flumen("plan " + b.path);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("walls (" + method + "): wall particles " + sums +
+                            " the fluid's sums; viscosity " + viscosity + " with them"),
+              std::string::npos)
+        << r.output;
+  }
+  auto s = test::dambreak_scene();
+  s["components"][3]["viscosity"] = "free_slip";
+  BadScene f(s);
+  EXPECT_NE(run_flumen("plan " + f.path).output.find("viscosity free-slip with them"),
+            std::string::npos);
+  s["components"].push_back({{"type", "boundary.repulsive"}});
+  BadScene two(s);
+  const auto r = run_flumen("plan " + two.path);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("name one"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace flumen

@@ -24,6 +24,9 @@ struct Plan {
   std::vector<std::pair<std::string, std::string>> fields;  // name, owner
   std::size_t fluid_particles = 0, wall_particles = 0;
   double smoothing_length = 0, support_radius = 0, sound_speed = 0;
+  // The wall decision: who made it (empty: no boundary component, the default) and what.
+  std::string walls_owner;
+  bool wall_particles_in_sums = true, viscous_wall_particles = true;
 };
 
 struct RunOptions {

@@ -193,6 +193,20 @@ class StepContext {
   ParticleStore<D>& particles_;
 };
 
+// How the walls of a scene act in the fluid's equations: one decision, declared by the
+// scene's boundary component (SetupContext::declare_walls) and asked by every stage that
+// sums over neighbours (SetupContext::walls). Without a boundary component: the default.
+struct WallTreatment {
+  // Wall particles enter the fluid's SPH sums (continuity, momentum, the gradient
+  // correction) as neighbours: the particle methods (dummy, dynamic walls). The other
+  // methods keep them out and add wall terms of their own.
+  bool particles_in_sums = true;
+  // Viscous terms (artificial, laminar) act between fluid and wall particles at the
+  // wall's velocity (no-slip); false: they skip wall particles (free-slip through the
+  // particles; a surface method may add its own wall friction).
+  bool viscous_wall_particles = true;
+};
+
 // What the integrator drives: rate evaluations and the time step.
 template <int D>
 struct IntegratorContext {
@@ -227,6 +241,10 @@ class SetupContext {
   // Declares that this component sets the density and pressure of wall particles:
   // the core's equation-of-state stage then covers fluid particles only.
   virtual void claim_wall_state() = 0;
+  // The boundary component declares how the walls act (once per scene; components of
+  // kind "boundary" are set up before all others, so every other setup() sees it).
+  virtual void declare_walls(const WallTreatment& walls) = 0;
+  virtual const WallTreatment& walls() const = 0;
   // The fluid-side surfaces of the wall objects at t = 0, as elements of about dp.
   virtual const std::vector<WallSurface<D>>& wall_surfaces() const = 0;
   // A new stage of this component: declare its fields on the returned builder, then

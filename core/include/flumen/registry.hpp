@@ -14,14 +14,23 @@
 
 namespace flumen {
 
+// A key (or one value of a key) a component no longer accepts, and what replaces it: a
+// scene that still sets it gets an error that says so, naming the replacement.
+struct RetiredSetting {
+  std::string key;
+  std::string value;  // empty: the key itself is retired; else only this value of it
+  std::string replacement;
+};
+
 // Self-description of a component: what `flumen plugins` and `describe` print.
 struct ComponentInfo {
   std::string name;       // registered name, e.g. "kernel.cubic_spline"
   std::string kind;       // kernel, eos, integrator, fluid, viscosity, boundary, probe, ...
   std::string summary;    // one line
-  std::string reference;  // papers and PHYSICS.md sections
+  std::string reference;  // papers and docs/physics sections
   std::string equation;   // what it computes, in plain-text notation (docs/components.md)
   Schema schema;
+  std::vector<RetiredSetting> retired = {};
 };
 
 using KernelFactory =
