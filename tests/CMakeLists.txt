@@ -53,7 +53,7 @@ flumen_add_plugin(flumen_test_throwing SOURCES plugins/throwing_plugin.cpp
                   OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_plugins_throwing)
 
 flumen_test(cli_tests unit unit/cli_errors_test.cpp unit/cli_commands_test.cpp unit/geometry_test.cpp
-  unit/plugin_errors_test.cpp unit/output_fields_test.cpp)
+  unit/plugin_errors_test.cpp unit/output_fields_test.cpp unit/instances_test.cpp)
 add_dependencies(cli_tests flumen_test_wrong_abi flumen_test_throwing)
 # The planner's header is the core's own (not installed): the unit test reaches into core/src.
 target_include_directories(unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

@@ -1,6 +1,8 @@
 // Resolving a scene's component blocks against the plugin catalog.
 #include "component_blocks.hpp"
 
+#include <algorithm>
+
 #include "flumen/error.hpp"
 
 namespace flumen {
@@ -50,8 +52,22 @@ ResolvedComponent resolve_component(const Scene& scene, const nlohmann::json& bl
                                    "'" + r.value + "' is no longer a value of " + r.key + " (" +
                                        c.name + "): " + r.replacement));
   }
+  // "name": the instance's name (probes also take it as their file name, a parameter).
+  std::vector<std::string> core_keys = {"type", "enabled"};
+  if (block.contains("name")) {
+    const auto& n = block.at("name");
+    if (!n.is_string() || n.get<std::string>().empty() ||
+        n.get<std::string>().find_first_of("[]/@ ") != std::string::npos)
+      throw InputError(scene_error(scene.file, path + "/name",
+                                   "expected a name of letters, digits, '_', '-' or '.'"));
+    c.instance = n.get<std::string>();
+    const auto& schema = c.entry->info.schema;
+    if (std::none_of(schema.begin(), schema.end(),
+                     [](const ParameterSpec& s) { return s.key == "name"; }))
+      core_keys.push_back("name");
+  }
   c.params = validate_parameters(c.entry->info.schema, block, scene.file, path, c.name,
-                                 scene.dimension, {"type", "enabled"});
+                                 scene.dimension, core_keys);
   return c;
 }
 

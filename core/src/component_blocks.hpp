@@ -13,6 +13,10 @@ namespace flumen {
 // A component block of a scene, resolved against the catalog.
 struct ResolvedComponent {
   std::string path, name;
+  // The block's "name", when it gives one: several instances of one component then
+  // coexist, each labelled "<type>[<name>]" (its stages, fields and figures).
+  std::string instance;
+  std::string label() const { return instance.empty() ? name : name + "[" + instance + "]"; }
   const CatalogEntry* entry = nullptr;
   Parameters params;
   bool enabled = true;  // "enabled": false: validated, not loaded, not run

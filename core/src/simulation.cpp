@@ -32,9 +32,11 @@ using nlohmann::json;
 template <int D>
 class SimulationImpl<D>::Setup final : public SetupContext<D> {
  public:
-  Setup(SimulationImpl& sim, std::string name, std::string path, std::string kind, int rank)
+  Setup(SimulationImpl& sim, std::string name, std::string instance, std::string path,
+        std::string kind, int rank)
       : sim_(sim),
         name_(std::move(name)),
+        instance_(std::move(instance)),
         path_(std::move(path)),
         kind_(std::move(kind)),
         rank_(rank) {}
@@ -43,6 +45,10 @@ class SimulationImpl<D>::Setup final : public SetupContext<D> {
   const Kernel& kernel() const override { return *sim_.kernel_; }
   const EquationOfState& eos() const override { return *sim_.eos_; }
   const std::string& component_name() const override { return name_; }
+  const std::string& instance_name() const override { return instance_; }
+  std::string instance_field(const std::string& base) const override {
+    return instance_.empty() ? base : base + "." + instance_;
+  }
   std::uint32_t object_index(const std::string& name) const override {
     for (std::size_t k = 0; k < sim_.object_names_.size(); ++k)
       if (sim_.object_names_[k] == name) return static_cast<std::uint32_t>(k);
@@ -87,9 +93,8 @@ class SimulationImpl<D>::Setup final : public SetupContext<D> {
   int add_probe_output(const std::string& probe, std::vector<std::string> columns) override {
     for (const auto& [n, c] : sim_.probe_outputs_)
       if (n == probe)
-        throw InputError(
-            scene_error(sim_.scene_.file, "/probes",
-                        "two probes are named '" + probe + "'; give each its own name"));
+        throw InputError("/name: two probes write probes/" + probe +
+                         ".csv; give each its own \"name\"");
     sim_.probe_outputs_.emplace_back(probe, std::move(columns));
     return static_cast<int>(sim_.probe_outputs_.size()) - 1;
   }
@@ -99,7 +104,7 @@ class SimulationImpl<D>::Setup final : public SetupContext<D> {
 
  private:
   SimulationImpl& sim_;
-  std::string name_, path_, kind_;
+  std::string name_, instance_, path_, kind_;
   int rank_;
 };
 
@@ -114,7 +119,7 @@ const RegistryEntry& SimulationImpl<D>::load(const ResolvedComponent& c,
   }
   if (std::find(libraries_.begin(), libraries_.end(), lib) == libraries_.end())
     libraries_.push_back(lib);
-  component_libraries_.emplace_back(c.name, lib->path);
+  component_libraries_.emplace_back(c.label(), lib->path);
   return *lib->registry.find(c.name);
 }
 
@@ -158,10 +163,11 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
                others.end());
   for (std::size_t a = 0; a < others.size(); ++a)
     for (std::size_t b = 0; b < a; ++b)
-      if (others[a].name == others[b].name && others[a].entry->info.kind != "probe")
+      if (others[a].label() == others[b].label() && others[a].entry->info.kind != "probe")
         throw InputError(
-            scene_error(file, others[a].path + "/type",
-                        "'" + others[a].name + "' is already named at " + others[b].path));
+            scene_error(file, others[a].path + (others[a].instance.empty() ? "/type" : "/name"),
+                        "'" + others[a].label() + "' is already named at " + others[b].path +
+                            "; give each instance its own \"name\""));
 
   constants_ = read_scene_constants<D>(file, fluid, disc, fluid_height(geometry, D));
   const DomainBox<D> box = read_domain<D>(file, domain);
@@ -230,7 +236,7 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
 
   auto make = [&](const ResolvedComponent& c, int rank) {
     const RegistryEntry& e = load(c, catalog);
-    Setup setup(*this, c.name, c.path, c.entry->info.kind, rank);
+    Setup setup(*this, c.label(), c.instance, c.path, c.entry->info.kind, rank);
     try {
       if constexpr (D == 2)
         components_.push_back(e.make_2d(c.params));

@@ -23,7 +23,7 @@ class ArtificialStressMonaghan2000 final : public Component<D> {
   void setup(SetupContext<D>& s) override {
     const auto& c = s.constants();
     inv_w_dp_ = 1.0 / s.kernel().value(c.spacing, c.smoothing_length);
-    stress_ = s.particles().add_scalar("artificial_stress", s.component_name());
+    stress_ = s.particles().add_scalar(s.instance_field("artificial_stress"), s.component_name());
     auto coefficient =
         s.add_stage({.name = "artificial_stress_coefficient", .phase = Phase::state});
     p_ = coefficient.reads(field::pressure, kFluid);

@@ -29,8 +29,8 @@ class ParticleShiftingLind2012 final : public Component<D> {
     h_ = s.constants().smoothing_length;
     if (threshold_ <= 0) threshold_ = D == 2 ? 1.5 : 2.75;
     auto& P = s.particles();
-    gradient_ = P.add_vector("concentration_gradient", s.component_name());
-    divergence_ = P.add_scalar("position_divergence", s.component_name(), D);
+    gradient_ = P.add_vector(s.instance_field("concentration_gradient"), s.component_name());
+    divergence_ = P.add_scalar(s.instance_field("position_divergence"), s.component_name(), D);
     auto gradient = s.add_stage({.name = "shifting_gradient", .phase = Phase::rates});
     x_ = gradient.reads(field::position);
     rho_ = gradient.reads(field::density);

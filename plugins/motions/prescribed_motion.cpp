@@ -54,7 +54,7 @@ class PrescribedMotion final : public Component<D> {
       throw InputError("/angular_velocity: in 2D only the third (z) component may be non-zero");
     if (type_ == "sinusoidal" && !(period_ > 0))
       throw InputError("/period: a sinusoidal motion needs a period > 0");
-    reference_ = P.add_vector("motion_reference_position", s.component_name());
+    reference_ = P.add_vector(s.instance_field("motion_reference_position"), s.component_name());
     auto x = P.position();
     auto ref = P.vector(reference_);
     std::size_t count = 0;
@@ -67,14 +67,14 @@ class PrescribedMotion final : public Component<D> {
       ++count;
     }
     if (count == 0) throw InputError("/object: '" + object_ + "' has no particles");
-    // Declared as an update of the wall positions (not a plain write) so that motions of
-    // other objects, which write other wall particles, may share the phase.
+    // Declared as updates of the wall particles' state (not plain writes) so that the
+    // motions of other objects, which set other wall particles, may share the phase.
     auto st = s.add_stage({.name = "motion:" + object_, .phase = Phase::boundary_motion});
     x_ = st.updates(field::position, kWall);
     ref_ = st.reads(reference_);
     group_in_ = st.reads(field::group);
-    u_ = st.writes(field::velocity, kWall);
-    acc_ = st.writes(field::acceleration, kWall);
+    u_ = st.updates(field::velocity, kWall);
+    acc_ = st.updates(field::acceleration, kWall);
     st.run([this](StepContext<D>& c) { run(c); });
   }
 

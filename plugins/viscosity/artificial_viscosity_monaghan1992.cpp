@@ -22,7 +22,7 @@ class ArtificialViscosityMonaghan1992 final : public Component<D> {
     walls_ = s.walls().viscous_wall_particles;  // no-slip with the wall particles or not
     h_ = s.constants().smoothing_length;
     c0_ = s.eos().reference_sound_speed();
-    rate_ = s.particles().add_scalar("viscous_rate", s.component_name());
+    rate_ = s.particles().add_scalar(s.instance_field("viscous_rate"), s.component_name());
     auto st = s.add_stage({.name = "artificial_viscosity", .phase = Phase::rates});
     x_ = st.reads(field::position);
     u_ = st.reads(field::velocity);

@@ -23,7 +23,8 @@ class LaminarViscosityMorris1997 final : public Component<D> {
     no_slip_ = s.walls().viscous_wall_particles;  // the boundary component's decision
     h_ = s.constants().smoothing_length;
     if (no_slip_) {
-      wall_velocity_ = s.particles().add_vector("viscous_wall_velocity", s.component_name());
+      wall_velocity_ =
+          s.particles().add_vector(s.instance_field("viscous_wall_velocity"), s.component_name());
       auto wall = s.add_stage({.name = "viscous_wall_velocity", .phase = Phase::state});
       u_ = wall.reads(field::velocity);
       kind_ = wall.reads(field::kind);

@@ -234,7 +234,14 @@ class SetupContext {
   virtual const SceneConstants& constants() const = 0;
   virtual const Kernel& kernel() const = 0;
   virtual const EquationOfState& eos() const = 0;
+  // "<type>" or, for an instance with a "name", "<type>[<name>]": use it as the owner
+  // of fields and in messages.
   virtual const std::string& component_name() const = 0;
+  // The block's "name" ("" when it gives none). Several instances of one component may
+  // share a scene only with names; give the fields one registers per instance with
+  // instance_field(base), "<base>.<name>" (just "<base>" without a name).
+  virtual const std::string& instance_name() const = 0;
+  virtual std::string instance_field(const std::string& base) const = 0;
   // Index of the named geometry object (the `group` of its particles); throws an
   // InputError listing the names when there is none.
   virtual std::uint32_t object_index(const std::string& name) const = 0;
