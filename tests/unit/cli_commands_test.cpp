@@ -386,7 +386,9 @@ TEST(CliCommands, PlanOfEveryShippedSceneListsExactlyItsComponents) {
     for (const char* list : {"components", "probes"})
       if (scene.contains(list))
         for (const auto& c : scene[list])
-          if (c.value("enabled", true)) named.insert(c["type"].get<std::string>());
+          if (c.value("enabled", true))  // an instance with a name is labelled type[name]
+            named.insert(c["type"].get<std::string>() +
+                         (c.contains("name") ? "[" + c["name"].get<std::string>() + "]" : ""));
     const auto r = run_flumen("plan " + e.path().string());
     ASSERT_EQ(r.exit_code, 0) << e.path() << "\n" << r.output;
     const auto components = plan_section(r.output, "components:");
