@@ -41,7 +41,12 @@ ScalarField ParticleStore<D>::add_scalar(const std::string& name, const std::str
 
 template <int D>
 VectorField ParticleStore<D>::add_vector(const std::string& name, const std::string& owner) {
-  if (auto f = find_vector(name); f.index >= 0) return f;
+  if (auto f = find_vector(name); f.index >= 0) {
+    // A field a stage asked for by name before its provider registered it: now provided.
+    for (auto& i : info_)
+      if (i.name == name && i.owner.empty()) i.owner = owner;
+    return f;
+  }
   if (find_scalar(name).index >= 0)
     throw InputError("field '" + name + "' requested as vector by " + owner + " is a scalar");
   vectors_.emplace_back(size(), VecD::Zero());
@@ -54,6 +59,13 @@ template <int D>
 bool ParticleStore<D>::has_field(const std::string& name) const {
   if (name == "kind" || name == "id" || name == "group") return true;
   return find_scalar(name).index >= 0 || find_vector(name).index >= 0;
+}
+
+template <int D>
+bool ParticleStore<D>::provided(const std::string& name) const {
+  for (const auto& i : info_)
+    if (i.name == name) return !i.owner.empty();
+  return false;
 }
 
 template <int D>

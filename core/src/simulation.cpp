@@ -362,7 +362,7 @@ void SimulationImpl<D>::order_stages() {
   std::vector<std::size_t> order;
   try {
     order =
-        plan_stage_order(declared, [&](const std::string& f) { return particles_.has_field(f); });
+        plan_stage_order(declared, [&](const std::string& f) { return particles_.provided(f); });
   } catch (const InputError& e) {
     throw InputError(scene_error(scene_.file, "/components", e.what()));
   }

@@ -83,7 +83,7 @@ struct StageInfo {
 template <int D>
 class StageBuilder {
  public:
-  StageBuilder(Stage<D>& stage, const ParticleStore<D>& particles)
+  StageBuilder(Stage<D>& stage, ParticleStore<D>& particles)
       : stage_(&stage), particles_(&particles) {}
 
   template <class Field>
@@ -113,11 +113,12 @@ class StageBuilder {
     stage_->accumulates.push_back(name_of(f, only));
     return {f};
   }
-  // A read of a vector field that another component registers, by name. If no named
-  // component provides it, the plan is refused with the field's name.
+  // A read of a vector field that another component registers, by name (that component
+  // may be set up before or after this one). If no named component provides it, the plan
+  // is refused with the field's name.
   Reading<VectorField> reads_vector(const std::string& name, std::uint8_t only = kAnyKind) {
     stage_->reads.push_back(name + suffix(only));
-    return {particles_->find_vector(name)};
+    return {particles_->add_vector(name, "")};
   }
   // The stage's body, run once per phase call.
   void run(std::function<void(StepContext<D>&)> body) { stage_->run = std::move(body); }
@@ -136,7 +137,7 @@ class StageBuilder {
   static std::string name_of(IdColumn, std::uint8_t) { return "id"; }
   static std::string name_of(GroupColumn, std::uint8_t) { return "group"; }
   Stage<D>* stage_;
-  const ParticleStore<D>* particles_;
+  ParticleStore<D>* particles_;
 };
 
 // Everything a stage sees while it runs: the fields it declared (c[handle]; spans are

@@ -35,10 +35,14 @@ class ParticleStore {
   std::size_t size() const { return kind_.size(); }
   void resize(std::size_t n);
 
-  // Registers (or finds) a column; `owner` names the component asking for it.
+  // Registers (or finds) a column; `owner` names the component providing it ("" for a
+  // stage that only reads it by name: the provider may be set up after the reader).
   ScalarField add_scalar(const std::string& name, const std::string& owner, double initial = 0);
   VectorField add_vector(const std::string& name, const std::string& owner);
   bool has_field(const std::string& name) const;
+  // True when a component registered the field (not only a stage that reads it by name,
+  // which registers it with an empty owner until its provider does).
+  bool provided(const std::string& name) const;
   ScalarField find_scalar(const std::string& name) const;  // index -1 if absent
   VectorField find_vector(const std::string& name) const;
   const std::string& scalar_name(ScalarField f) const { return scalar_names_[f.index]; }
