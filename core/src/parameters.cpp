@@ -94,6 +94,10 @@ ParameterSpec vector(std::string key, std::vector<double> default_value, std::st
   return s;
 }
 
+ParameterSpec rotation(std::string key, std::string unit, std::string doc) {
+  return vector(std::move(key), {}, std::move(unit), std::move(doc), kRotationSize);
+}
+
 ParameterSpec required(ParameterSpec spec) {
   spec.required = true;
   return spec;

@@ -188,7 +188,21 @@ Parameters validate_parameters(const Schema& schema, const json& block, const st
         break;
       }
       case ParameterType::vector: {
-        const int n = s.vector_size < 0 ? dimension : s.vector_size;
+        if (s.vector_size == kRotationSize) {
+          // A number in 2D (the rotation about z), 3 numbers in 3D.
+          if (dimension == 2) {
+            if (!v.is_number())
+              throw InputError(scene_error(
+                  file, p,
+                  short_json(v) + ": in 2D this is one number (about z), e.g. " + "-0.2" + who));
+            check_range(v.get<double>());
+            values[s.key] = std::vector<double>{v.get<double>()};
+            break;
+          }
+        }
+        const int n = s.vector_size == kRotationSize ? 3
+                      : s.vector_size < 0            ? dimension
+                                                     : s.vector_size;
         const std::string expected =
             n > 0 ? "an array of " + std::to_string(n) + " numbers" : "an array of numbers";
         if (!v.is_array()) throw wrong(expected);

@@ -8,15 +8,15 @@
 namespace flumen::fluid {
 namespace {
 
-// D rho_i/Dt = sum_j m_j u_ij . grad_i W_ij (seed eq. 31, "seed" form), or
-// sum_j m_j (rho_i/rho_j) u_ij . grad_i W_ij (DualSPHysics JSphCpu "dualsphysics" form).
+// D rho_i/Dt = sum_j m_j u_ij . grad_i W_ij ("mass" form; docs/physics/fluid.md), or
+// rho_i sum_j (m_j/rho_j) u_ij . grad_i W_ij ("volume" form, as DualSPHysics JSphCpu).
 // The sum runs over all neighbours (fluid and wall, walls at their wall velocity).
 // Reads position, velocity, mass, density; accumulates density_rate of fluid particles.
 template <int D>
 class ContinuityEquation final : public Component<D> {
  public:
   explicit ContinuityEquation(const Parameters& p)
-      : density_ratio_(p.string("form") == "dualsphysics"),
+      : density_ratio_(p.string("form") == "volume"),
         exclude_walls_(false),
         corrected_(p.boolean("gradient_correction")) {}
   void setup(SetupContext<D>& s) override {
@@ -86,15 +86,17 @@ void register_continuity(Registry& registry) {
        "fluid",
        "density rate of fluid particles from the velocity divergence",
        "seed eq. (31); Monaghan (1992); DualSPHysics form: Crespo et al. (2015) CPC 187:204",
-       "seed:         D rho_i/Dt = sum_j m_j u_ij . grad_i W_ij\n"
-       "dualsphysics: D rho_i/Dt = rho_i sum_j V_j u_ij . grad_i W_ij\n"
+       "mass:   D rho_i/Dt = sum_j m_j u_ij . grad_i W_ij\n"
+       "volume: D rho_i/Dt = rho_i sum_j V_j u_ij . grad_i W_ij,  V_j = m_j/rho_j\n"
        "gradient_correction: grad_i W_ij -> L_i grad_i W_ij (correction.kernel_gradient)",
-       {choice("form", "seed", {"seed", "dualsphysics"},
-               "seed: sum m_j u_ij.gradW; dualsphysics: sum m_j (rho_i/rho_j) u_ij.gradW"),
+       {choice("form", "mass", {"mass", "volume"},
+               "mass: sum m_j u_ij.gradW; volume: rho_i sum (m_j/rho_j) u_ij.gradW"),
         boolean("gradient_correction", false,
                 "use the corrected kernel gradient L_i grad W (needs the component "
                 "correction.kernel_gradient)")},
-       {{"walls", "",
+       {{"form", "seed", "renamed \"mass\" (sum_j m_j u_ij . grad W)"},
+        {"form", "dualsphysics", "renamed \"volume\" (rho_i sum_j V_j u_ij . grad W)"},
+        {"walls", "",
          "the boundary component now decides whether wall particles enter the sum "
          "(docs/scene-format.md, \"Choosing a wall method\"); remove the key"}}});
 }

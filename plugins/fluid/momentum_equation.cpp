@@ -8,15 +8,16 @@
 namespace flumen::fluid {
 namespace {
 
-// Du_i/Dt += -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij (seed eq. 32, "seed"),
-// or -sum_j m_j (p_i + p_j)/(rho_i rho_j) grad_i W_ij ("symmetric", DualSPHysics).
+// Du_i/Dt += -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij ("density_squared"), or
+// -sum_j m_j (p_i + p_j)/(rho_i rho_j) grad_i W_ij ("density_product", as DualSPHysics);
+// docs/physics/fluid.md.
 // Both are antisymmetric in i, j, so pairwise momentum is conserved. Gravity is added
 // by the core. Reads position, pressure, density, mass; accumulates acceleration.
 template <int D>
 class MomentumEquation final : public Component<D> {
  public:
   explicit MomentumEquation(const Parameters& p)
-      : symmetric_(p.string("form") == "symmetric"),
+      : symmetric_(p.string("form") == "density_product"),
         exclude_walls_(false),
         corrected_(p.boolean("gradient_correction")) {}
   void setup(SetupContext<D>& s) override {
@@ -90,15 +91,18 @@ void register_momentum(Registry& registry) {
        "fluid",
        "pressure-gradient acceleration of fluid particles",
        "seed eq. (32) (erratum: the bracket is a scalar); Monaghan (1992)",
-       "seed:      Du_i/Dt = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij + g\n"
-       "symmetric: Du_i/Dt = -sum_j m_j (p_i + p_j)/(rho_i rho_j) grad_i W_ij + g\n"
+       "density_squared: Du_i/Dt = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij + g\n"
+       "density_product: Du_i/Dt = -sum_j m_j (p_i + p_j)/(rho_i rho_j) grad_i W_ij + g\n"
        "gradient_correction: grad_i W_ij -> (L_i + L_j)/2 grad_i W_ij (antisymmetric in i, j)",
-       {choice("form", "seed", {"seed", "symmetric"},
-               "seed: p_i/rho_i^2 + p_j/rho_j^2; symmetric: (p_i + p_j)/(rho_i rho_j)"),
+       {choice("form", "density_squared", {"density_squared", "density_product"},
+               "density_squared: p_i/rho_i^2 + p_j/rho_j^2; density_product: (p_i + p_j)/(rho_i "
+               "rho_j)"),
         boolean("gradient_correction", false,
                 "use the symmetrised corrected gradient (L_i + L_j)/2 grad W (needs the "
                 "component correction.kernel_gradient)")},
-       {{"walls", "",
+       {{"form", "seed", "renamed \"density_squared\" (p_i/rho_i^2 + p_j/rho_j^2)"},
+        {"form", "symmetric", "renamed \"density_product\" ((p_i + p_j)/(rho_i rho_j))"},
+        {"walls", "",
          "the boundary component now decides whether wall particles enter the sum "
          "(docs/scene-format.md, \"Choosing a wall method\"); remove the key"}}});
 }

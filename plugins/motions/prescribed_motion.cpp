@@ -49,9 +49,9 @@ class PrescribedMotion final : public Component<D> {
     v_ = vec(velocity_, "velocity");
     a_ = vec(amplitude_, "amplitude");
     c0_ = vec(centre_, "centre");
-    if (omega3_.size() != 3) throw InputError("/angular_velocity: expected 3 numbers");
-    if (D == 2 && (omega3_[0] != 0 || omega3_[1] != 0))
-      throw InputError("/angular_velocity: in 2D only the third (z) component may be non-zero");
+    // A number in 2D (about z), 3 numbers in 3D (the schema checks the form).
+    if (omega3_.empty()) omega3_ = {0, 0, 0};
+    if (omega3_.size() == 1) omega3_ = {0, 0, omega3_[0]};
     if (type_ == "sinusoidal" && !(period_ > 0))
       throw InputError("/period: a sinusoidal motion needs a period > 0");
     reference_ = P.add_vector(s.instance_field("motion_reference_position"), s.component_name());
@@ -160,7 +160,9 @@ FLUMEN_PLUGIN(flumen_motions, registry) {
         number("period", 0, "s", "sinusoidal: the period T", 0, 1e6),
         number("phase", 0, "rad", "sinusoidal: the phase phi", -100, 100),
         number("ramp_time", 0, "s", "sinusoidal: the cosine ramp duration T_r (0: none)", 0, 1e6),
-        vector("angular_velocity", {0, 0, 0}, "rad/s", "constant angular velocity (x, y, z)", 3),
+        rotation("angular_velocity", "rad/s",
+                 "constant angular velocity: a number in 2D (about z, counter-clockwise "
+                 "positive), (x, y, z) in 3D; default 0"),
         vector("centre", {}, "m", "centre of rotation at t0 (default: origin)"),
         number("start_time", 0, "s", "the motion starts at t0; at rest before", 0, 1e9)}});
 }

@@ -192,5 +192,32 @@ TEST(CliErrors, OneWallDecisionPerSceneFromItsBoundaryComponent) {
   EXPECT_NE(r.output.find("name one"), std::string::npos) << r.output;
 }
 
+TEST(CliErrors, ValuesNamedAfterTheSeedNameTheirNewName) {
+  auto s = test::dambreak_scene();
+  s["components"][0]["form"] = "seed";
+  BadScene a(s);
+  expect_error(run_flumen("plan " + a.path),
+               a.path +
+                   ":/components/0/form: 'seed' is no longer a value of form "
+                   "(fluid.continuity): renamed \"mass\"");
+  auto m = test::dambreak_scene();
+  m["components"][1]["form"] = "symmetric";
+  BadScene b(m);
+  expect_error(run_flumen("plan " + b.path),
+               b.path +
+                   ":/components/1/form: 'symmetric' is no longer a value of form "
+                   "(fluid.momentum): renamed \"density_product\"");
+}
+
+TEST(CliErrors, AnAngularVelocityIsANumberIn2D) {
+  // The flap turns at -0.2 rad/s about z; the 3-vector of wave 1 names the 2D form.
+  const std::string flap = std::string(FLUMEN_SOURCE_DIR) + "/configs/flap2d.json";
+  EXPECT_EQ(run_flumen("plan " + flap).exit_code, 0);
+  expect_error(run_flumen("plan " + flap + " --set 'components.5.angular_velocity=[0,0,-0.2]'"),
+               flap +
+                   ":/components/5/angular_velocity: [0,0,-0.2]: in 2D this is one number "
+                   "(about z)");
+}
+
 }  // namespace
 }  // namespace flumen

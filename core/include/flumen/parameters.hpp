@@ -27,7 +27,9 @@ struct ParameterSpec {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   std::vector<std::string> choices;  // for ParameterType::choice
-  int vector_size = 0;               // 0: any length; -1: the scene dimension
+  // 0: any length; -1: the scene dimension; kRotationSize: an angular quantity, a number
+  // in 2D (about z) and 3 numbers in 3D (its value then has 1 or 3 entries).
+  int vector_size = 0;
 };
 
 using Schema = std::vector<ParameterSpec>;
@@ -44,6 +46,9 @@ ParameterSpec choice(std::string key, std::string default_value, std::vector<std
 ParameterSpec vector(std::string key, std::vector<double> default_value, std::string unit,
                      std::string doc, int size = -1);
 ParameterSpec required(ParameterSpec spec);
+inline constexpr int kRotationSize = -2;
+// An angular velocity or angle: a number in 2D (about z), 3 numbers in 3D.
+ParameterSpec rotation(std::string key, std::string unit, std::string doc);
 
 // Validated parameter values of one component (every schema key is present).
 class Parameters {
