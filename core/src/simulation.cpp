@@ -174,6 +174,8 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
   domain_lo_ = box.lo;
   domain_hi_ = box.hi;
   constants_.period = box.period;
+  for (int k = 0; k < D; ++k)
+    constants_.domain_min[k] = box.lo[k], constants_.domain_max[k] = box.hi[k];
   end_time_ = run.number("end_time");
   max_steps_ = run.integer("max_steps");
   reorder_interval_ = run.integer("reorder_interval");

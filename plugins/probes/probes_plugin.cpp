@@ -1,5 +1,6 @@
 // Probes: surge front, pressure sensors and the fluid force on a wall object.
 #include <cmath>
+#include <sstream>
 
 #include <Eigen/Geometry>
 
@@ -160,6 +161,12 @@ class PressureProbe final : public Component<D> {
     for (int k = 0; k < D; ++k) point_[k] = x[k];
   }
   void setup(SetupContext<D>& s) override {
+    if (!s.constants().in_domain(point_)) {
+      std::ostringstream at;
+      for (int k = 0; k < D; ++k) at << (k ? ", " : "(") << point_[k];
+      throw InputError("/position: " + at.str() +
+                       ") lies outside the domain: the sensor would read 0 for the whole run");
+    }
     probe_ = s.add_probe_output(name_, {"p", "kernel_sum"});
     radius_ = s.constants().support_radius;
     h_ = s.constants().smoothing_length;

@@ -219,5 +219,13 @@ TEST(CliErrors, AnAngularVelocityIsANumberIn2D) {
                    "(about z)");
 }
 
+TEST(CliErrors, APressureSensorOutsideTheDomainIsRefused) {
+  const std::string scene = std::string(FLUMEN_SOURCE_DIR) + "/configs/dambreak2d_buchner.json";
+  expect_error(run_flumen("plan " + scene + " --set 'probes.0.position=[9, 0.16]'"),
+               scene +
+                   ":/probes/0/position: (9, 0.16) lies outside the domain: the sensor would "
+                   "read 0 for the whole run (probe.pressure)");
+}
+
 }  // namespace
 }  // namespace flumen

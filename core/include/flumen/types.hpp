@@ -29,6 +29,16 @@ struct SceneConstants {
   double expected_speed = 0;               // largest flow speed the scene expects (m/s)
   // Period of the domain along each axis (m); 0 where the axis is not periodic.
   std::array<double, 3> period{0, 0, 0};
+  // The box the particles must stay in (/domain, m).
+  std::array<double, 3> domain_min{0, 0, 0}, domain_max{0, 0, 0};
+
+  // True when the point p lies in the domain box (closed).
+  template <int D>
+  bool in_domain(const Vec<D>& p) const {
+    for (int k = 0; k < D; ++k)
+      if (p[k] < domain_min[k] || p[k] > domain_max[k]) return false;
+    return true;
+  }
 
   template <int D>
   Vec<D> gravity_vector() const {
