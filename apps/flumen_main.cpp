@@ -287,6 +287,10 @@ int main(int argc, char** argv) {
       throw InputError("'" + o.command + "' needs an argument; see flumen --help");
     if (o.threads < 0)
       throw InputError("--threads " + std::to_string(o.threads) + ": must be >= 0");
+    if (!o.output_file.empty() && o.command != "manifest")
+      throw InputError(
+          "--output (-o) names the file of 'manifest'; the folder of a run is "
+          "--out DIR");
     if (o.command == "run") return cmd_run(o);
     if (o.command == "plan") return cmd_plan(o);
     if (o.command == "plugins") return cmd_plugins(o);

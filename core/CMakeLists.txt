@@ -35,6 +35,7 @@ add_library(flumen_core SHARED
   src/particle_state.cpp
   src/plugin_catalog.cpp
   src/plugin_errors.cpp
+  src/rigid_objects.cpp
   src/run_report.cpp
   src/scene.cpp
   src/scene_constants.cpp

@@ -41,11 +41,11 @@ flumen_test(unit_tests unit
   plugins/equation_of_state_test.cpp
   plugins/integrator_test.cpp
   unit/semi_analytic_test.cpp
-  unit/wall_object_motion_test.cpp
+  unit/object_state_test.cpp
   unit/interpolation_test.cpp
   unit/stage_planner_test.cpp
   ${PROJECT_SOURCE_DIR}/plugins/corrections/kernel_gradient_correction.cpp
-  ${PROJECT_SOURCE_DIR}/plugins/boundaries/wall_object_motion.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/motions/time_series.cpp
   ${PROJECT_SOURCE_DIR}/plugins/boundaries/semi_analytic_wendland2d.cpp
   ${PROJECT_SOURCE_DIR}/plugins/boundaries/semi_analytic_wendland3d.cpp)
 # A plugin that throws every kind of exception from every place a plugin is called.
@@ -60,7 +60,7 @@ target_include_directories(unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 flumen_test(regression_tests regression regression/dambreak2d_test.cpp regression/still_water_test.cpp regression/piston_test.cpp
   regression/dambreak_buchner_test.cpp regression/still_water3d_test.cpp regression/viscous_flow_test.cpp
   regression/momentum_conservation_test.cpp regression/taylor_green_test.cpp
-  regression/gradient_correction_test.cpp)
+  regression/gradient_correction_test.cpp regression/moving_objects_test.cpp)
 flumen_test(stability_tests stability stability/stability_test.cpp)
 
 # Out-of-tree plugin: install the core to a temporary prefix, build examples/ against it.

@@ -49,6 +49,11 @@ class SimulationImpl<D>::Setup final : public SetupContext<D> {
   std::string instance_field(const std::string& base) const override {
     return instance_.empty() ? base : base + "." + instance_;
   }
+  std::string scene_path(const std::string& file) const override {
+    const std::filesystem::path p(file);
+    if (p.is_absolute()) return file;
+    return (std::filesystem::path(sim_.scene_.file).parent_path() / p).string();
+  }
   std::uint32_t object_index(const std::string& name) const override {
     for (std::size_t k = 0; k < sim_.object_names_.size(); ++k)
       if (sim_.object_names_[k] == name) return static_cast<std::uint32_t>(k);
@@ -74,6 +79,7 @@ class SimulationImpl<D>::Setup final : public SetupContext<D> {
     sim_.walls_owner_ = name_;
   }
   const WallTreatment& walls() const override { return sim_.walls_; }
+  std::span<const ObjectState<D>> objects() const override { return sim_.objects_; }
   const std::vector<WallSurface<D>>& wall_surfaces() const override { return sim_.wall_surfaces_; }
   StageBuilder<D> add_stage(StageInfo info) override {
     return sim_.new_stage(std::move(info), name_, path_, rank_);
@@ -201,6 +207,7 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
       static_cast<int>(std::ceil(constants_.support_radius / constants_.spacing - 1e-9));
   build_particles<D>(geometry, constants_, *eos_, layers, particles_);
   wall_surfaces_ = build_wall_surfaces<D>(geometry, constants_.spacing);
+  initialise_objects();
   for (std::size_t i = 0; i < particles_.size(); ++i)
     for (int k = 0; k < D; ++k)
       if (particles_.position()[i][k] < domain_lo_[k] ||
@@ -260,6 +267,7 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
     if (others[k].entry->info.kind == "boundary") make(others[k], static_cast<int>(k));
   for (std::size_t k = 0; k < others.size(); ++k)
     if (others[k].entry->info.kind != "boundary") make(others[k], static_cast<int>(k));
+  add_object_placement();
   const bool fluid_only = wall_state_claimed_;
   {
     auto st = new_stage({.name = "equation_of_state", .phase = Phase::state}, eos_c.name,
@@ -345,7 +353,7 @@ StageBuilder<D> SimulationImpl<D>::new_stage(StageInfo info, const std::string& 
   stage.name = std::move(info.name);
   stage.phase = info.phase;
   stages_.push_back({std::move(stage), component, 0.0, path, rank});
-  return StageBuilder<D>(stages_.back().stage, particles_);
+  return StageBuilder<D>(stages_.back().stage, particles_, &object_names_);
 }
 
 template <int D>
@@ -363,8 +371,8 @@ void SimulationImpl<D>::order_stages() {
                         s.stage.accumulates});
   std::vector<std::size_t> order;
   try {
-    order =
-        plan_stage_order(declared, [&](const std::string& f) { return particles_.provided(f); });
+    order = plan_stage_order(
+        declared, [&](const std::string& f) { return f == "objects" || particles_.provided(f); });
   } catch (const InputError& e) {
     throw InputError(scene_error(scene_.file, "/components", e.what()));
   }

@@ -46,6 +46,11 @@ class SimulationImpl final : public Simulation {
   StageBuilder<D> new_stage(StageInfo info, const std::string& component, const std::string& path,
                             int rank);
   void order_stages();
+  // The objects' states at t = 0 (rigid_objects.cpp).
+  void initialise_objects();
+  // For the objects whose state a stage writes: the core stage that places their wall
+  // particles by the state (rigid_objects.cpp).
+  void add_object_placement();
   void choose_frame_fields();
   void report_start(const std::string& out, bool writes, long max_steps);
   // After the first step: its dt and the number of steps it suggests.
@@ -100,6 +105,7 @@ class SimulationImpl final : public Simulation {
   std::vector<FrameField> frame_fields_;  // /output/fields
 
   std::vector<std::string> object_names_;
+  std::vector<ObjectState<D>> objects_;  // by group
   std::vector<WallSurface<D>> wall_surfaces_;
   bool wall_state_claimed_ = false;
   std::string wall_state_owner_;

@@ -35,7 +35,8 @@ std::string format_duration(double s) {
 
 template <int D>
 StepContext<D> SimulationImpl<D>::step_context(double time) {
-  StepContext<D> c(particles_, neighbours_, cells_, constants_, *kernel_, *eos_, time, dt_, step_);
+  StepContext<D> c(particles_, neighbours_, cells_, constants_, *kernel_, *eos_, time, dt_, step_,
+                   objects_);
   c.write_probe = [this](int probe, std::span<const double> values) {
     if (!write_probes_ || probe < 0 || probe >= static_cast<int>(probe_files_.size()) ||
         !probe_files_[probe])

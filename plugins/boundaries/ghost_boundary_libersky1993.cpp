@@ -53,7 +53,7 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
     }
     if (planes_.empty())
       throw InputError("no wall object in /geometry: boundary.ghost mirrors fluid at walls");
-    motion_.initialise(s.particles(), objects, s.component_name());
+    motion_.initialise(s);
     if (planes_.size() > 31)
       throw InputError("boundary.ghost handles at most 31 planar wall faces; the scene has " +
                        std::to_string(planes_.size()));
@@ -68,7 +68,7 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
     x_out_ = reflection.updates(field::position);
     u_out_ = reflection.updates(field::velocity);
     kind_ = reflection.reads(field::kind);
-    motion_.declare_reads(reflection, false);
+    motion_.declare_reads(reflection);
     reflection.run([this](StepContext<D>& c) { reflect_crossings(c); });
     auto st = s.add_stage({.name = "ghost_particles", .phase = Phase::rates});
     declare_reads(st);
@@ -109,7 +109,7 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
     rho_ = st.reads(field::density);
     m_ = st.reads(field::mass);
     kind_ = st.reads(field::kind);
-    motion_.declare_reads(st, true);  // the ghost pressure uses the wall's acceleration
+    motion_.declare_reads(st);  // the ghost pressure uses the wall's acceleration
   }
 
   void add_to_plane(const WallElement<D>& e, std::uint32_t group) {
@@ -128,8 +128,8 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
 
   // Places the planes with their objects' motion: n = R n0 and, from
   // d = n0.(c0 + R^T (x - c)) - offset0, offset = offset0 + n.c - n0.c0.
-  void refresh_planes(const StepContext<D>& c, bool check_rigid) {
-    motion_.update(c, check_rigid);
+  void refresh_planes(const StepContext<D>& c) {
+    motion_.update(c);
     for (Plane& p : planes_) {
       p.normal = motion_.rotate(p.group, p.normal0);
       const Vec<D> c0 = motion_.to_reference(p.group, Vec<D>::Zero());
@@ -260,7 +260,7 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
   }
 
   void run(StepContext<D>& c) {
-    refresh_planes(c, true);
+    refresh_planes(c);
     const auto kind = c[kind_];
     const auto p = c[p_];
     const auto rho = c[rho_];
@@ -286,7 +286,7 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
     const auto u = c[u_out_];
     const auto kind = c[kind_];
     const long before = reflected_;
-    refresh_planes(c, false);
+    refresh_planes(c);
     for (std::size_t i = 0; i < c.size(); ++i) {
       if (kind[i] != kFluid) continue;
       for (const Plane& pl : planes_) {
@@ -303,7 +303,7 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
   // fluid masses; a corner ghost's share is split between its walls.
   void write_forces(StepContext<D>& c) {
     if (!clock_.due(c.time)) return;
-    refresh_planes(c, false);
+    refresh_planes(c);
     const auto kind = c[kind_];
     const auto p = c[p_];
     const auto rho = c[rho_];

@@ -49,7 +49,7 @@ class RepulsiveBoundaryMonaghanKajtar2009 final : public Component<D> {
     if (kos_) assign_normals(s);
     for (const auto& surface : s.wall_surfaces())
       objects_ = std::max<std::size_t>(objects_, surface.group + 1);
-    motion_.initialise(s.particles(), objects_, s.component_name());
+    motion_.initialise(s);
     auto st = s.add_stage({.name = "repulsive_wall_force", .phase = Phase::rates});
     declare_reads(st, kos_);
     a_ = st.accumulates(field::acceleration, kFluid);
@@ -72,7 +72,7 @@ class RepulsiveBoundaryMonaghanKajtar2009 final : public Component<D> {
     kind_ = st.reads(field::kind);
     group_ = st.reads(field::group);
     if (kos_) normals_ = st.reads(normal_);
-    if (motion) motion_.declare_reads(st, false);
+    if (motion) motion_.declare_reads(st);
   }
   // Normal of each wall particle: that of the nearest face of its object (t = 0).
   void assign_normals(SetupContext<D>& s) {
@@ -135,7 +135,7 @@ class RepulsiveBoundaryMonaghanKajtar2009 final : public Component<D> {
     const auto group = c[group_];
     const auto a = c[a_];
     const auto& nl = c.neighbours;
-    if (kos_) motion_.update(c, false);
+    if (kos_) motion_.update(c);
     const auto normals = kos_ ? c[normals_] : std::span<const Vec<D>>();
     for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
@@ -157,7 +157,7 @@ class RepulsiveBoundaryMonaghanKajtar2009 final : public Component<D> {
     const auto kind = c[kind_];
     const auto group = c[group_];
     const auto& nl = c.neighbours;
-    motion_.update(c, false);
+    motion_.update(c);
     const auto normals = kos_ ? c[normals_] : std::span<const Vec<D>>();
     boundaries::ObjectLoads<D> loads(motion_.centres());
     for (std::size_t i = 0; i < c.size(); ++i) {

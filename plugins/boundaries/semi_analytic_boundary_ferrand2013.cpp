@@ -102,7 +102,7 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
     if (faces_.empty())
       throw InputError("no wall object in /geometry: boundary.semi_analytic integrates over walls");
     build_grids();
-    motion_.initialise(s.particles(), objects, s.component_name());
+    motion_.initialise(s);
     current_ = faces_;
 
     auto& P = s.particles();
@@ -121,7 +121,7 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
       grad_out_ = st.updates(grad_gamma_);
       xprev_out_ = st.updates(gamma_x_);
       flux_out_ = st.updates(gamma_flux_);
-      motion_.declare_reads(st, true);  // the hydrostatic wall pressure uses a_wall
+      motion_.declare_reads(st);  // the hydrostatic wall pressure uses a_wall
       st.run([this](StepContext<D>& c) { walls(c); });
     }
     {

@@ -1,96 +1,55 @@
-// The rigid motion of each wall object, recovered from its wall particles.
+// The rigid motion of each wall object, as the core keeps it, for the wall methods.
 #pragma once
 
 #include <cstdint>
-#include <string>
+#include <span>
 #include <vector>
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
-
 #include "flumen/component.hpp"
-#include "flumen/particle_store.hpp"
+#include "flumen/object_state.hpp"
 
 namespace flumen::boundaries {
 
-// Pose and velocity field of each wall object as a rigid body, fitted to its wall
-// particles (which a motion component moves): x = c + R (X - c0) maps a point X of the
-// object at t = 0 to its place now, u(x) = v + omega x (x - c) and
-// a(x) = a_c + alpha x (x - c) + omega x (omega x (x - c)). R is the least-squares
-// rotation of Kabsch (1976), Acta Cryst. A32:922; omega and alpha the least-squares
-// angular velocity and acceleration. Wall methods that work on the surface (ghost,
-// semi-analytic) place their planes and faces with it. Wall particles that do not move
-// as one rigid body are refused.
+// The pose and velocity field of each wall object (ObjectState, by group), read from the
+// core: x = origin + R (X - origin0) maps a point X of the object at t = 0 to its place
+// now, u(x) = v + omega x (x - origin), a(x) = a_o + alpha x r + omega x (omega x r).
+// Wall methods that work on the surface (ghost, semi-analytic, repulsive with normals)
+// place their planes, faces and normals with it. initialise() gives the state at t = 0;
+// inside a stage that declared declare_reads(), update() gives the state now.
 template <int D>
 class WallObjectMotion {
  public:
-  using Matrix = Eigen::Matrix<double, D, D>;
-  // Records the reference (t = 0) positions of the wall particles of objects 0..n-1.
-  void initialise(const ParticleStore<D>& p, std::size_t objects, std::string owner);
-  // Fits the motion of every object to the current wall particles; with `check_rigid`,
-  // throws when an object's particle velocities are not those of a rigid body.
-  void update(const ParticleStore<D>& p, bool check_rigid = true);
-  // The same inside a stage: declare_reads() on the stage's builder first. Without
-  // `accelerations` the fit leaves a and alpha at zero (acceleration_at() is then 0).
-  void declare_reads(StageBuilder<D>& stage, bool accelerations = true);
-  void update(const StepContext<D>& c, bool check_rigid = true);
+  void initialise(const SetupContext<D>& s) {
+    initial_.assign(s.objects().begin(), s.objects().end());
+    objects_ = initial_;
+  }
+  void declare_reads(StageBuilder<D>& stage) { states_ = stage.reads_objects(); }
+  void update(const StepContext<D>& c) { objects_ = c[states_]; }
 
   // The point X of object g at t = 0, now.
-  Vec<D> to_world(std::uint32_t g, const Vec<D>& X) const {
-    return pose_[g].c + pose_[g].R * (X - pose_[g].c0);
-  }
+  Vec<D> to_world(std::uint32_t g, const Vec<D>& X) const { return objects_[g].to_world(X); }
   // The point x now, in object g's frame at t = 0.
   Vec<D> to_reference(std::uint32_t g, const Vec<D>& x) const {
-    return pose_[g].c0 + pose_[g].R.transpose() * (x - pose_[g].c);
+    return objects_[g].to_reference(x);
   }
-  Vec<D> rotate(std::uint32_t g, const Vec<D>& n) const { return pose_[g].R * n; }
-  Vec<D> velocity_at(std::uint32_t g, const Vec<D>& x) const {
-    return pose_[g].v + cross(pose_[g].omega, x - pose_[g].c);
-  }
+  Vec<D> rotate(std::uint32_t g, const Vec<D>& n) const { return objects_[g].rotate(n); }
+  Vec<D> velocity_at(std::uint32_t g, const Vec<D>& x) const { return objects_[g].velocity_at(x); }
   Vec<D> acceleration_at(std::uint32_t g, const Vec<D>& x) const {
-    const Pose& q = pose_[g];
-    const Vec<D> r = x - q.c;
-    return q.a + cross(q.alpha, r) + cross(q.omega, cross(q.omega, r));
+    return objects_[g].acceleration_at(x);
   }
-  // The centroid of object g's wall particles now.
-  const Vec<D>& centre(std::uint32_t g) const { return pose_[g].c; }
-  // The centroids of all objects now, by group.
+  // The centroids of all objects' particles now, by group (the default torque point).
   std::vector<Vec<D>> centres() const {
     std::vector<Vec<D>> c;
-    for (const auto& q : pose_) c.push_back(q.c);
+    for (const auto& o : objects_) c.push_back(o.centroid());
     return c;
   }
-  // True when object g has moved or moves (its planes and faces must follow).
-  bool moving(std::uint32_t g) const { return pose_[g].moving; }
+  // True when object g moves (its planes and faces must follow).
+  bool moving(std::uint32_t g) const { return objects_[g].moving; }
 
  private:
-  struct Pose {
-    Vec<D> c0 = Vec<D>::Zero(), c = Vec<D>::Zero(), v = Vec<D>::Zero(), a = Vec<D>::Zero();
-    Matrix R = Matrix::Identity();
-    Eigen::Vector3d omega = Eigen::Vector3d::Zero(), alpha = Eigen::Vector3d::Zero();
-    bool moving = false;
-  };
-  static Vec<D> cross(const Eigen::Vector3d& w, const Vec<D>& r) {
-    if constexpr (D == 2)
-      return Vec<2>(-w.z() * r.y(), w.z() * r.x());
-    else
-      return w.cross(r);
-  }
-  // The least-squares omega with sum_i r_i x (w x r_i) = sum_i r_i x q_i.
-  static Eigen::Vector3d angular(const Eigen::Matrix3d& inertia, const Eigen::Vector3d& moment);
-
-  void fit(std::span<const Vec<D>> x, std::span<const Vec<D>> u, std::span<const Vec<D>> a,
-           std::span<const std::uint64_t> id, std::span<const std::uint8_t> kind,
-           std::span<const std::uint32_t> group, bool check_rigid);
-
-  std::string owner_;
-  std::vector<Pose> pose_;
-  Reading<VectorField> x_, u_, a_;
-  bool accelerations_ = true;
-  Reading<IdColumn> id_;
-  Reading<KindColumn> kind_;
-  Reading<GroupColumn> group_;
-  std::vector<Vec<D>> reference_;  // by particle id (ids are 0..n-1); walls only
+  std::vector<ObjectState<D>> initial_;
+  std::span<const ObjectState<D>> objects_;
+  Reading<ObjectTable> states_;
 };
 
 }  // namespace flumen::boundaries

@@ -1,42 +1,63 @@
-// Prescribed rigid motion of a wall object: translation and rotation as functions of time.
+// Prescribed rigid motion of a wall object: translation and rotation as functions of time,
+// written into the object's state (the core places its wall particles by it).
 #include <cmath>
 #include <numbers>
 
 #include <Eigen/Geometry>
 
 #include "flumen/error.hpp"
-#include "flumen/parallel.hpp"
 #include "flumen/registry.hpp"
+#include "time_series.hpp"
 
 namespace flumen {
 namespace {
 
-// x_k(t) = c0 + X(t) + R(t) (x_k(0) - c0),  u_k = X'(t) + omega x (x_k - c0 - X),
-// a_k = X''(t) + omega x (omega x (x_k - c0 - X)), for t >= t0 (at rest before), with
-//   linear:     X = v (t - t0);
-//   sinusoidal: X = A r(t) sin(w (t - t0) + phi), w = 2 pi / T, and the ramp
-//               r = (1 - cos(pi (t - t0)/T_r))/2 for t - t0 < T_r, 1 after
-//               (PHYSICS.md 6: a piston stroke S0 = 2|A|; velocity and acceleration
-//               are analytic, never differenced);
-//   rotation:   R(t) about c0 + X by the angle |omega| (t - t0) (constant omega).
-// Writes position, velocity and acceleration of the object's wall particles.
+// f = r(s) sin(w s + phi) and its first two derivatives, w = 2 pi / T, with the cosine
+// ramp r = (1 - cos(pi s / T_r))/2 for s < T_r, 1 after (docs/physics/motion.md, 6.1).
+struct RampedSine {
+  double f = 0, df = 0, ddf = 0;
+};
+RampedSine ramped_sine(double s, double period, double phase, double ramp) {
+  const double pi = std::numbers::pi, w = 2 * pi / period;
+  double r = 1, dr = 0, ddr = 0;
+  if (ramp > 0 && s < ramp) {
+    r = 0.5 * (1 - std::cos(pi * s / ramp));
+    dr = 0.5 * pi / ramp * std::sin(pi * s / ramp);
+    ddr = 0.5 * (pi / ramp) * (pi / ramp) * std::cos(pi * s / ramp);
+  }
+  const double sn = std::sin(w * s + phase), cs = std::cos(w * s + phase);
+  return {r * sn, dr * sn + r * w * cs, ddr * sn + 2 * dr * w * cs - r * w * w * sn};
+}
+
+// The pose of the object about its centre c0, for s = t - t0 (docs/physics/motion.md, 6):
+//   origin = c0 + X(s), R(s), with X, X', X'' and the angle theta(s) about the axis:
+//   translation linear:      X = v s;
+//               sinusoidal:  X = A r(s) sin(w s + phi);
+//               time_series: X = the file's x, y (, z), a natural cubic spline;
+//   rotation    constant:    theta = |omega| s about omega (an impulsive start at t0);
+//               sinusoidal:  theta = Theta r(s) sin(w s + phi) about `axis`;
+//               time_series: theta = the file's angle about `axis`.
+// At rest before t0. Velocities and accelerations are analytic (or the spline's).
 template <int D>
 class PrescribedMotion final : public Component<D> {
  public:
   explicit PrescribedMotion(const Parameters& p)
       : object_(p.string("object")),
-        type_(p.string("translation")),
+        translation_(p.string("translation")),
+        rotation_(p.string("rotation")),
+        file_(p.string("file")),
         velocity_(p.vector("velocity")),
         amplitude_(p.vector("amplitude")),
         omega3_(p.vector("angular_velocity")),
+        axis3_(p.vector("axis")),
         centre_(p.vector("centre")),
+        angle_amplitude_(p.number("angle_amplitude")),
         period_(p.number("period")),
         phase_(p.number("phase")),
         ramp_(p.number("ramp_time")),
         t0_(p.number("start_time")) {}
 
   void setup(SetupContext<D>& s) override {
-    auto& P = s.particles();
     group_ = s.object_index(object_);
     auto vec = [&](const std::vector<double>& v, const char* key) {
       if (v.empty()) return Vec<D>::Zero().eval();
@@ -52,92 +73,109 @@ class PrescribedMotion final : public Component<D> {
     // A number in 2D (about z), 3 numbers in 3D (the schema checks the form).
     if (omega3_.empty()) omega3_ = {0, 0, 0};
     if (omega3_.size() == 1) omega3_ = {0, 0, omega3_[0]};
-    if (type_ == "sinusoidal" && !(period_ > 0))
-      throw InputError("/period: a sinusoidal motion needs a period > 0");
-    reference_ = P.add_vector(s.instance_field("motion_reference_position"), s.component_name());
-    auto x = P.position();
-    auto ref = P.vector(reference_);
-    std::size_t count = 0;
-    for (std::size_t i = 0; i < P.size(); ++i) {
-      if (P.group()[i] != group_) continue;
-      if (P.kind()[i] != kWall)
-        throw InputError("/object: '" + object_ +
-                         "' is not a wall object; only walls follow a motion");
-      ref[i] = x[i];
-      ++count;
+    axis_ = Eigen::Vector3d::UnitZ();
+    if (!axis3_.empty()) {
+      if (D == 2) throw InputError("/axis: a 2D object turns about z; leave \"axis\" out");
+      axis_ = Eigen::Vector3d(axis3_[0], axis3_[1], axis3_[2]);
+      if (!(axis_.norm() > 0)) throw InputError("/axis: the axis must not be zero");
+      axis_.normalize();
     }
-    if (count == 0) throw InputError("/object: '" + object_ + "' has no particles");
-    // Declared as updates of the wall particles' state (not plain writes) so that the
-    // motions of other objects, which set other wall particles, may share the phase.
+    const bool sine = translation_ == "sinusoidal" || rotation_ == "sinusoidal";
+    if (sine && !(period_ > 0)) throw InputError("/period: a sinusoidal motion needs a period > 0");
+    if (rotation_ != "constant" && (omega3_[0] != 0 || omega3_[1] != 0 || omega3_[2] != 0))
+      throw InputError(
+          "/angular_velocity: only a \"constant\" rotation takes an angular "
+          "velocity; this one is \"" +
+          rotation_ + "\"");
+    const bool series = translation_ == "time_series" || rotation_ == "time_series";
+    if (series != !file_.empty())
+      throw InputError(series ? "/file: a time_series motion needs the file of its samples"
+                              : "/file: a file is read only by a \"time_series\" translation "
+                                "or rotation");
+    if (series) {
+      std::vector<std::string> needed;
+      if (translation_ == "time_series")
+        for (int k = 0; k < D; ++k) needed.push_back(std::string(1, "xyz"[k]));
+      if (rotation_ == "time_series") needed.push_back("angle");
+      try {
+        series_ = motions::TimeSeries::read(s.scene_path(file_), needed);
+      } catch (const InputError& e) {
+        throw InputError(std::string("/file: ") + e.what());
+      }
+    }
     auto st = s.add_stage({.name = "motion:" + object_, .phase = Phase::boundary_motion});
-    x_ = st.updates(field::position, kWall);
-    ref_ = st.reads(reference_);
-    group_in_ = st.reads(field::group);
-    u_ = st.updates(field::velocity, kWall);
-    acc_ = st.updates(field::acceleration, kWall);
+    state_ = st.writes_object(group_);
     st.run([this](StepContext<D>& c) { run(c); });
   }
 
  private:
-  // Displacement, velocity and acceleration of the translation at time t.
-  void translation(double t, Vec<D>& X, Vec<D>& V, Vec<D>& A) const {
+  // Displacement, velocity and acceleration of the centre at s = t - t0 > 0.
+  void translation(double s, Vec<D>& X, Vec<D>& V, Vec<D>& A) const {
     X = V = A = Vec<D>::Zero();
-    const double s = t - t0_;
     if (s <= 0) return;
-    if (type_ == "linear") {
+    if (translation_ == "linear") {
       X = v_ * s;
       V = v_;
-    } else if (type_ == "sinusoidal") {
-      const double w = 2 * std::numbers::pi / period_, pi = std::numbers::pi;
-      double r = 1, dr = 0, ddr = 0;
-      if (ramp_ > 0 && s < ramp_) {
-        r = 0.5 * (1 - std::cos(pi * s / ramp_));
-        dr = 0.5 * pi / ramp_ * std::sin(pi * s / ramp_);
-        ddr = 0.5 * (pi / ramp_) * (pi / ramp_) * std::cos(pi * s / ramp_);
+    } else if (translation_ == "sinusoidal") {
+      const RampedSine f = ramped_sine(s, period_, phase_, ramp_);
+      X = a_ * f.f;
+      V = a_ * f.df;
+      A = a_ * f.ddf;
+    } else if (translation_ == "time_series") {
+      for (int k = 0; k < D; ++k) {
+        const auto y = series_.at(k, s);
+        X[k] = y.value, V[k] = y.rate, A[k] = y.second_rate;
       }
-      const double sn = std::sin(w * s + phase_), cs = std::cos(w * s + phase_);
-      X = a_ * (r * sn);
-      V = a_ * (dr * sn + r * w * cs);
-      A = a_ * (ddr * sn + 2 * dr * w * cs - r * w * w * sn);
     }
   }
 
   void run(StepContext<D>& c) const {
     Vec<D> X, V, A;
-    translation(c.time, X, V, A);
-    const double s = std::max(0.0, c.time - t0_);
-    const Eigen::Vector3d omega(omega3_[0], omega3_[1], omega3_[2]);
-    const double angle = omega.norm() * s;
+    const double s = c.time - t0_;
+    translation(s, X, V, A);
+    // Angle, angular velocity and acceleration about the unit axis n.
+    Eigen::Vector3d omega = Eigen::Vector3d::Zero(), alpha = Eigen::Vector3d::Zero();
     Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-    if (angle > 0) R = Eigen::AngleAxisd(angle, omega.normalized()).toRotationMatrix();
-    const auto x = c[x_];
-    const auto u = c[u_];
-    const auto acc = c[acc_];
-    const auto ref = c[ref_];
-    const auto group = c[group_in_];
-    for_each_particle(c.size(), [&](std::size_t i) {
-      if (group[i] != group_) return;
-      Eigen::Vector3d r0 = Eigen::Vector3d::Zero();
-      for (int k = 0; k < D; ++k) r0[k] = ref[i][k] - c0_[k];
-      const Eigen::Vector3d r = R * r0;
-      const Eigen::Vector3d w_r = omega.cross(r), w_w_r = omega.cross(w_r);
-      for (int k = 0; k < D; ++k) {
-        x[i][k] = c0_[k] + X[k] + r[k];
-        u[i][k] = V[k] + w_r[k];
-        acc[i][k] = A[k] + w_w_r[k];
+    if (rotation_ == "constant" && s >= 0) {
+      omega = Eigen::Vector3d(omega3_[0], omega3_[1], omega3_[2]);
+      const double angle = omega.norm() * s;
+      if (angle > 0) R = Eigen::AngleAxisd(angle, omega.normalized()).toRotationMatrix();
+    } else if (s > 0 && rotation_ != "constant") {
+      double theta = 0, rate = 0, second = 0;
+      if (rotation_ == "sinusoidal") {
+        const RampedSine f = ramped_sine(s, period_, phase_, ramp_);
+        theta = angle_amplitude_ * f.f, rate = angle_amplitude_ * f.df;
+        second = angle_amplitude_ * f.ddf;
+      } else {
+        const auto y = series_.at(series_.columns() - 1, s);
+        theta = y.value, rate = y.rate, second = y.second_rate;
       }
-    });
+      R = Eigen::AngleAxisd(theta, axis_).toRotationMatrix();
+      omega = rate * axis_, alpha = second * axis_;
+    }
+    ObjectState<D>& o = c[state_];
+    o.origin0 = c0_;
+    o.origin = c0_ + X;
+    o.rotation = R.template topLeftCorner<D, D>();
+    o.velocity = V;
+    o.acceleration = A;
+    if constexpr (D == 2) {
+      o.angular_velocity[0] = omega.z();
+      o.angular_acceleration[0] = alpha.z();
+    } else {
+      o.angular_velocity = omega;
+      o.angular_acceleration = alpha;
+    }
   }
 
-  std::string object_, type_;
-  std::vector<double> velocity_, amplitude_, omega3_, centre_;
-  double period_, phase_, ramp_, t0_;
+  std::string object_, translation_, rotation_, file_;
+  std::vector<double> velocity_, amplitude_, omega3_, axis3_, centre_;
+  double angle_amplitude_, period_, phase_, ramp_, t0_;
   Vec<D> v_, a_, c0_;
+  Eigen::Vector3d axis_ = Eigen::Vector3d::UnitZ();
+  motions::TimeSeries series_;
   std::uint32_t group_ = 0;
-  VectorField reference_;
-  Writing<VectorField> x_, u_, acc_;
-  Reading<VectorField> ref_;
-  Reading<GroupColumn> group_in_;
+  Writing<ObjectEntry> state_;
 };
 
 }  // namespace
@@ -148,21 +186,41 @@ FLUMEN_PLUGIN(flumen_motions, registry) {
   registry.add_component<PrescribedMotion>(
       {"motion.prescribed",
        "motion",
-       "prescribed rigid motion of a wall object (linear or sinusoidal translation, rotation)",
-       "PHYSICS.md 6 (piston X(t) = (S0/2) r(t) sin(wt) with a cosine ramp)",
-       "x_k(t) = c0 + X(t) + R(t) (x_k(0) - c0),  u_k = X' + omega x (x_k - c0 - X)\n"
+       "prescribed rigid motion of a wall object (linear, sinusoidal or sampled translation; "
+       "constant, sinusoidal or sampled rotation about a centre)",
+       "docs/physics/motion.md 6 (piston X(t) = (S0/2) r(t) sin(wt) with a cosine ramp)",
+       "origin = c0 + X(t), x_k = origin + R(t) (x_k(0) - c0),  u_k = X' + omega x (x_k - "
+       "origin)\n"
        "linear: X = v (t - t0);  sinusoidal: X = A r(t) sin(w (t - t0) + phi),\n"
-       "r = (1 - cos(pi (t - t0)/T_r))/2 during the ramp T_r, then 1",
+       "rotation sinusoidal: theta = Theta r(t) sin(w (t - t0) + phi),\n"
+       "r = (1 - cos(pi (t - t0)/T_r))/2 during the ramp T_r, then 1;\n"
+       "time_series: X, theta from the file (natural cubic spline)",
        {required(text("object", "", "name of the wall object (geometry /name) to move")),
-        choice("translation", "none", {"none", "linear", "sinusoidal"}, "kind of translation X(t)"),
+        choice("translation", "none", {"none", "linear", "sinusoidal", "time_series"},
+               "kind of translation X(t) of the centre"),
         vector("velocity", {}, "m/s", "linear: the constant velocity v"),
         vector("amplitude", {}, "m", "sinusoidal: the amplitude vector A (half the stroke)"),
-        number("period", 0, "s", "sinusoidal: the period T", 0, 1e6),
+        choice("rotation", "constant", {"constant", "sinusoidal", "time_series"},
+               "kind of rotation about the centre: constant angular velocity (default 0), a "
+               "sinusoidal angle, or an angle read from the file"),
+        rotation("angular_velocity", "rad/s",
+                 "constant rotation: the angular velocity, a number in 2D (about z, "
+                 "counter-clockwise positive), (x, y, z) in 3D; default 0"),
+        number("angle_amplitude", 0, "rad",
+               "sinusoidal rotation: the amplitude Theta of the angle (counter-clockwise "
+               "positive about the axis)",
+               -10, 10),
+        vector("axis", {}, "-",
+               "3D, sinusoidal or time_series rotation: the axis (default z); not in 2D"),
+        number("period", 0, "s", "sinusoidal: the period T (of translation and rotation)", 0, 1e6),
         number("phase", 0, "rad", "sinusoidal: the phase phi", -100, 100),
         number("ramp_time", 0, "s", "sinusoidal: the cosine ramp duration T_r (0: none)", 0, 1e6),
-        rotation("angular_velocity", "rad/s",
-                 "constant angular velocity: a number in 2D (about z, counter-clockwise "
-                 "positive), (x, y, z) in 3D; default 0"),
+        text("file", "",
+             "time_series: CSV file (relative to the scene file) with a header row naming "
+             "its columns: t (s, from t0, increasing), x, y (, z) (m, displacement of the "
+             "centre) for a time_series translation, angle (rad) for a time_series rotation; "
+             "lines starting with # are comments; before the first and after the last "
+             "time the first and last rows hold"),
         vector("centre", {}, "m", "centre of rotation at t0 (default: origin)"),
         number("start_time", 0, "s", "the motion starts at t0; at rest before", 0, 1e9)}});
 }

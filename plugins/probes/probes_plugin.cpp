@@ -9,6 +9,7 @@
 #include "flumen/registry.hpp"
 #include "flumen/sample_clock.hpp"
 #include "probes.hpp"
+#include "sensor_placement.hpp"
 
 namespace flumen {
 namespace {
@@ -145,29 +146,40 @@ class WallForceProbe final : public Component<D> {
 
 // Pressure sensor: the Shepard interpolation of the fluid pressure at a point,
 //   p(x) = sum_f p_f W(x - x_f) V_f / sum_f W(x - x_f) V_f,  V_f = m_f/rho_f,
-// over fluid particles f (seed eq. 15 with the Shepard normalisation of eq. 37), as
-// the pressure probes of DualSPHysics. A point with sum_f W V_f < `min_kernel_sum`
-// is dry and reads 0. Scans all fluid particles (fine for sensors sampled every few
-// steps; not for thousands of points). Writes probes/<name>.csv with p (Pa) and the
-// kernel sum.
+// over fluid particles f (docs/physics/diagnostics.md, 9.5), as the pressure probes of
+// DualSPHysics. A point with sum_f W V_f < `min_kernel_sum` is dry and reads 0. With an
+// `object`, the sensor is fixed to it: `position` is its place at t = 0 and it moves with
+// the object's pose (x = origin + R (x0 - origin0)). Scans all fluid particles (fine for
+// sensors sampled every few steps; not for thousands of points). Writes
+// probes/<name>.csv with p (Pa), the kernel sum and, on an object, the sensor's place.
 template <int D>
 class PressureProbe final : public Component<D> {
  public:
   explicit PressureProbe(const Parameters& p)
       : name_(p.string("name")),
+        object_(p.string("object")),
         interval_(p.number("interval")),
         threshold_(p.number("min_kernel_sum")) {
     const auto& x = p.vector("position");
-    for (int k = 0; k < D; ++k) point_[k] = x[k];
+    for (int k = 0; k < D; ++k) point0_[k] = x[k];
   }
   void setup(SetupContext<D>& s) override {
-    if (!s.constants().in_domain(point_)) {
-      std::ostringstream at;
-      for (int k = 0; k < D; ++k) at << (k ? ", " : "(") << point_[k];
-      throw InputError("/position: " + at.str() +
-                       ") lies outside the domain: the sensor would read 0 for the whole run");
+    if (!s.constants().in_domain(point0_))
+      throw InputError("/position: " + probes::format_point<D>(point0_) +
+                       " lies outside the domain: the sensor would read 0 for the whole run");
+    const std::string wall =
+        probes::wall_object_containing(s.wall_surfaces(), point0_, 1e-3 * s.constants().spacing);
+    if (!wall.empty())
+      throw InputError("/position: " + probes::format_point<D>(point0_) +
+                       " lies inside the wall object '" + wall +
+                       "' (behind its surface): put the sensor on the wall's face or in the "
+                       "fluid");
+    std::vector<std::string> columns = {"p", "kernel_sum"};
+    if (!object_.empty()) {
+      group_ = s.object_index(object_);
+      for (int k = 0; k < D; ++k) columns.push_back(std::string(1, "xyz"[k]));
     }
-    probe_ = s.add_probe_output(name_, {"p", "kernel_sum"});
+    probe_ = s.add_probe_output(name_, columns);
     radius_ = s.constants().support_radius;
     h_ = s.constants().smoothing_length;
     auto st = s.add_stage({.name = "pressure:" + name_, .phase = Phase::observe});
@@ -176,8 +188,10 @@ class PressureProbe final : public Component<D> {
     rho_ = st.reads(field::density);
     m_ = st.reads(field::mass);
     kind_ = st.reads(field::kind);
+    if (!object_.empty()) objects_ = st.reads_objects();
     st.run([this](StepContext<D>& c) {
       if (!clock_.due(c.time)) return;
+      const Vec<D> point = object_.empty() ? point0_ : c[objects_][group_].to_world(point0_);
       const auto x = c[x_];
       const auto p = c[p_];
       const auto rho = c[rho_];
@@ -186,7 +200,7 @@ class PressureProbe final : public Component<D> {
       double sw = 0, swp = 0;  // sequential: a fixed summation order
       for (std::size_t f = 0; f < c.size(); ++f) {
         if (kind[f] != kFluid) continue;
-        Vec<D> d = x[f] - point_;
+        Vec<D> d = x[f] - point;
         c.constants.minimum_image(d);  // periodic domains
         const double r = d.norm();
         if (r >= radius_) continue;
@@ -194,21 +208,24 @@ class PressureProbe final : public Component<D> {
         sw += wv;
         swp += wv * p[f];
       }
-      const double values[2] = {sw >= threshold_ ? swp / sw : 0.0, sw};
-      c.write_probe(probe_, values);
+      double values[2 + D] = {sw >= threshold_ ? swp / sw : 0.0, sw};
+      for (int k = 0; k < D; ++k) values[2 + k] = point[k];
+      c.write_probe(probe_, std::span<const double>(values, object_.empty() ? 2 : 2 + D));
     });
   }
 
  private:
-  std::string name_;
+  std::string name_, object_;
   double interval_, threshold_;
-  Vec<D> point_;
+  Vec<D> point0_;
+  std::uint32_t group_ = 0;
   double radius_ = 0, h_ = 0;
   SampleClock clock_{interval_};
   int probe_ = -1;
   Reading<VectorField> x_;
   Reading<ScalarField> p_, rho_, m_;
   Reading<KindColumn> kind_;
+  Reading<ObjectTable> objects_;
 };
 
 }  // namespace
@@ -230,12 +247,17 @@ FLUMEN_PLUGIN(flumen_probes, registry) {
   registry.add_component<PressureProbe>(
       {"probe.pressure",
        "probe",
-       "pressure sensor: Shepard-interpolated fluid pressure at a point",
-       "seed eqs. (15), (37); DualSPHysics MeasureTool",
+       "pressure sensor: Shepard-interpolated fluid pressure at a point, fixed or on an object",
+       "docs/physics/diagnostics.md 9.5; DualSPHysics MeasureTool",
        "p(x) = sum_f p_f W(x - x_f) V_f / sum_f W(x - x_f) V_f (0 where the kernel sum < "
        "min_kernel_sum)",
        {required(text("name", "", "probe name: writes probes/<name>.csv")),
-        required(vector("position", {}, "m", "sensor position")),
+        required(vector("position", {}, "m",
+                        "sensor position (on an object: its place at t = 0); refused outside "
+                        "the domain or behind a wall surface")),
+        text("object", "",
+             "geometry object the sensor is fixed to: it moves with the object's pose and "
+             "its place is written as columns x, y (, z) (default: fixed in space)"),
         number("interval", 0.001, "s", "simulated time between samples", 0, 1e9),
         number("min_kernel_sum", 0.1, "-", "below this kernel sum the point is dry and reads 0", 0,
                1)}});

@@ -26,6 +26,13 @@ TEST(CliErrors, MalformedJsonNamesLineAndColumn) {
   expect_error(run_flumen("plan " + path), path + ":3:30: malformed JSON");
 }
 
+TEST(CliErrors, OutputIsNotTheFolderOfARun) {
+  // A user who types --output for --out is told, not left with results elsewhere.
+  BadScene b(test::dambreak_scene());
+  expect_error(run_flumen("run " + b.path + " --output elsewhere"),
+               "--output (-o) names the file of 'manifest'; the folder of a run is --out DIR");
+}
+
 TEST(CliErrors, UnknownKeyNamesJsonPath) {
   auto s = test::dambreak_scene();
   s["fluid"]["densty"] = 1000;
@@ -225,6 +232,36 @@ TEST(CliErrors, APressureSensorOutsideTheDomainIsRefused) {
                scene +
                    ":/probes/0/position: (9, 0.16) lies outside the domain: the sensor would "
                    "read 0 for the whole run (probe.pressure)");
+}
+
+TEST(CliErrors, APressureSensorInsideAWallObjectIsRefused) {
+  // The Buchner tank's P1 sensor sits on the right wall's face (x = 3.22 m); moved 2 cm
+  // into the wall, behind the face, it is refused naming the object. On the face it runs.
+  const std::string scene = std::string(FLUMEN_SOURCE_DIR) + "/configs/dambreak2d_buchner.json";
+  expect_error(run_flumen("plan " + scene + " --set 'probes.0.position=[3.24, 0.16]'"),
+               scene +
+                   ":/probes/0/position: (3.24, 0.16) lies inside the wall object 'tank' (behind "
+                   "its surface): put the sensor on the wall's face or in the fluid "
+                   "(probe.pressure)");
+}
+
+TEST(CliErrors, MotionsOfOneObjectAndSampledMotionsWithoutTheirFileAreRefused) {
+  const std::string scene = std::string(FLUMEN_SOURCE_DIR) + "/configs/piston2d.json";
+  auto s = test::shipped_scene("piston2d.json");
+  auto second = s["components"][5];
+  second["name"] = "again";
+  s["components"].push_back(second);
+  BadScene twice(s);
+  expect_error(run_flumen("plan " + twice.path),
+               ":/components/6: object 'piston' is moved by both motion.prescribed (motion:piston) "
+               "and motion.prescribed[again] (motion:piston); one component moves an object");
+  expect_error(run_flumen("plan " + scene + " --set components.5.translation=time_series"),
+               scene + ":/components/5/file: a time_series motion needs the file of its samples");
+  expect_error(
+      run_flumen("plan " + scene +
+                 " --set components.5.translation=time_series --set components.5.file=nowhere.csv"),
+      scene + ":/components/5/file: cannot open the time series '" +
+          std::string(FLUMEN_SOURCE_DIR) + "/configs/nowhere.csv'");
 }
 
 }  // namespace

@@ -33,20 +33,25 @@ TEST(Instances, ASecondUnnamedInstanceIsRefusedNamingTheFirst) {
 }
 
 TEST(Instances, NamedInstancesHaveTheirOwnStagesAndFields) {
-  // Given two named motions, the plan lists a stage and a reference-position field for
-  // each, labelled with the instance.
+  // Given two named motions (of two objects) and two named artificial viscosities, the
+  // plan lists a stage for each motion, writing its object's state, and a field for
+  // each viscosity, labelled with the instance.
   auto s = two_motions();
   s["components"][5]["name"] = "paddle";
   s["components"][6]["name"] = "tank";
+  auto second = s["components"][2];
+  ASSERT_EQ(second["type"], "viscosity.artificial");
+  s["components"][2]["name"] = "bulk";
+  second["name"] = "extra";
+  s["components"].push_back(second);
   test::SceneFile file(s);
   const auto r = run_flumen("plan " + file.path);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (
-      const char* pattern :
-      {R"(motion:piston\s+motion\.prescribed\[paddle\]\s+reads: position@wall, motion_reference_position\.paddle,)",
-       R"(motion:tank\s+motion\.prescribed\[tank\]\s+reads: position@wall, motion_reference_position\.tank,)",
-       R"(motion_reference_position\.paddle\s+\(motion\.prescribed\[paddle\]\))",
-       R"(motion_reference_position\.tank\s+\(motion\.prescribed\[tank\]\))"})
+  for (const char* pattern :
+       {R"(motion:piston\s+motion\.prescribed\[paddle\]\s+reads: -; writes: objects@piston\n)",
+        R"(motion:tank\s+motion\.prescribed\[tank\]\s+reads: -; writes: objects@tank\n)",
+        R"(viscous_rate\.bulk\s+\(viscosity\.artificial\[bulk\]\))",
+        R"(viscous_rate\.extra\s+\(viscosity\.artificial\[extra\]\))"})
     EXPECT_TRUE(std::regex_search(r.output, std::regex(pattern))) << pattern << "\n" << r.output;
   // Two instances with one name are refused at the second one's name.
   s["components"][6]["name"] = "paddle";

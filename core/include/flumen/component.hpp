@@ -13,6 +13,7 @@
 #include "flumen/equation_of_state.hpp"
 #include "flumen/kernel.hpp"
 #include "flumen/neighbour_list.hpp"
+#include "flumen/object_state.hpp"
 #include "flumen/particle_store.hpp"
 #include "flumen/types.hpp"
 #include "flumen/wall_surface.hpp"
@@ -33,6 +34,11 @@ class StepContext;
 struct KindColumn {};   // ParticleKind as a byte: kFluid, kWall
 struct IdColumn {};     // fixed number of the particle for the whole run
 struct GroupColumn {};  // index of the geometry object it came from
+// The rigid state of every geometry object (ObjectState, indexed by group), and of one.
+struct ObjectTable {};
+struct ObjectEntry {
+  std::uint32_t group = 0;
+};
 
 // The core's own fields and columns, as a stage declares them: stage.reads(field::position).
 namespace field {
@@ -83,8 +89,9 @@ struct StageInfo {
 template <int D>
 class StageBuilder {
  public:
-  StageBuilder(Stage<D>& stage, ParticleStore<D>& particles)
-      : stage_(&stage), particles_(&particles) {}
+  StageBuilder(Stage<D>& stage, ParticleStore<D>& particles,
+               const std::vector<std::string>* object_names = nullptr)
+      : stage_(&stage), particles_(&particles), object_names_(object_names) {}
 
   template <class Field>
   Reading<Field> reads(Field f, std::uint8_t only = kAnyKind) {
@@ -120,6 +127,20 @@ class StageBuilder {
     stage_->reads.push_back(name + suffix(only));
     return {particles_->add_vector(name, "")};
   }
+  // A read of every object's rigid state: c[handle][group] is its ObjectState.
+  Reading<ObjectTable> reads_objects() {
+    stage_->reads.push_back("objects");
+    return {};
+  }
+  // This stage sets the rigid state of object `group` (SetupContext::object_index) in
+  // every call; the core then places the object's wall particles by it before the
+  // boundary_motion phase ends. One stage per object writes it.
+  Writing<ObjectEntry> writes_object(std::uint32_t group) {
+    const bool named = object_names_ && group < object_names_->size();
+    stage_->writes.push_back("objects@" +
+                             (named ? (*object_names_)[group] : std::to_string(group)));
+    return {{group}};
+  }
   // The stage's body, run once per phase call.
   void run(std::function<void(StepContext<D>&)> body) { stage_->run = std::move(body); }
 
@@ -138,6 +159,7 @@ class StageBuilder {
   static std::string name_of(GroupColumn, std::uint8_t) { return "group"; }
   Stage<D>* stage_;
   ParticleStore<D>* particles_;
+  const std::vector<std::string>* object_names_;
 };
 
 // Everything a stage sees while it runs: the fields it declared (c[handle]; spans are
@@ -147,7 +169,8 @@ class StepContext {
  public:
   StepContext(ParticleStore<D>& particles, const NeighbourList& neighbours,
               const CellLinkedList<D>& cells, const SceneConstants& constants, const Kernel& kernel,
-              const EquationOfState& eos, double time, double dt, long step)
+              const EquationOfState& eos, double time, double dt, long step,
+              std::span<ObjectState<D>> objects = {})
       : neighbours(neighbours),
         cells(cells),
         constants(constants),
@@ -156,7 +179,8 @@ class StepContext {
         time(time),
         dt(dt),
         step(step),
-        particles_(particles) {}
+        particles_(particles),
+        objects_(objects) {}
 
   std::size_t size() const { return particles_.size(); }
   std::span<const Vec<D>> operator[](Reading<VectorField> h) const {
@@ -176,6 +200,8 @@ class StepContext {
   std::span<const std::uint32_t> operator[](Reading<GroupColumn>) const {
     return std::as_const(particles_).group();
   }
+  std::span<const ObjectState<D>> operator[](Reading<ObjectTable>) const { return objects_; }
+  ObjectState<D>& operator[](Writing<ObjectEntry> h) const { return objects_[h.field.group]; }
 
   const NeighbourList& neighbours;
   // The bins of the last neighbour-list build: for_each_candidate(p) yields every
@@ -192,6 +218,7 @@ class StepContext {
 
  private:
   ParticleStore<D>& particles_;
+  std::span<ObjectState<D>> objects_;
 };
 
 // How the walls of a scene act in the fluid's equations: one decision, declared by the
@@ -243,6 +270,9 @@ class SetupContext {
   // instance_field(base), "<base>.<name>" (just "<base>" without a name).
   virtual const std::string& instance_name() const = 0;
   virtual std::string instance_field(const std::string& base) const = 0;
+  // A file the scene names (a parameter's value): relative paths are taken from the scene
+  // file's folder, absolute ones as they are.
+  virtual std::string scene_path(const std::string& file) const = 0;
   // Index of the named geometry object (the `group` of its particles); throws an
   // InputError listing the names when there is none.
   virtual std::uint32_t object_index(const std::string& name) const = 0;
@@ -253,6 +283,9 @@ class SetupContext {
   // kind "boundary" are set up before all others, so every other setup() sees it).
   virtual void declare_walls(const WallTreatment& walls) = 0;
   virtual const WallTreatment& walls() const = 0;
+  // The rigid state of every geometry object at t = 0, by group (ObjectState): its
+  // centroid0; a stage reads the state as it is now with StageBuilder::reads_objects().
+  virtual std::span<const ObjectState<D>> objects() const = 0;
   // The fluid-side surfaces of the wall objects at t = 0, as elements of about dp.
   virtual const std::vector<WallSurface<D>>& wall_surfaces() const = 0;
   // A new stage of this component: declare its fields on the returned builder, then
