@@ -1,5 +1,5 @@
 # The `flumen` command line.
-add_executable(flumen flumen_main.cpp study.cpp)
+add_executable(flumen flumen_main.cpp study.cpp study_parse.cpp study_metrics.cpp)
 add_executable(flumen::flumen ALIAS flumen)
 target_compile_options(flumen PRIVATE ${FLUMEN_WARNINGS})
 target_link_libraries(flumen PRIVATE flumen::core Boost::program_options spdlog::spdlog TBB::tbb

@@ -29,6 +29,7 @@ target_link_libraries(flumen_sdk
 
 add_library(flumen_core SHARED
   src/component_blocks.cpp
+  src/frame_fields.cpp
   src/geometry.cpp
   src/wall_surfaces.cpp
   src/stl_mesh.cpp
@@ -38,6 +39,7 @@ add_library(flumen_core SHARED
   src/rigid_objects.cpp
   src/run_report.cpp
   src/scene.cpp
+  src/scene_schemas.cpp
   src/scene_constants.cpp
   src/simulation.cpp
   src/stage_planner.cpp

@@ -33,32 +33,22 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
         force_interval_(p.number("force_interval")) {}
 
   void setup(SetupContext<D>& s) override {
-    if (s.constants().periodic())
-      throw InputError(
-          "boundary.ghost does not support periodic domains yet (/domain/periodic); "
-          "use boundary.dummy or boundary.dynamic");
-    boundaries::add_wall_rest_state(s);
     // The marker particles take no part in the fluid's sums: the ghosts are the wall.
-    s.declare_walls({.particles_in_sums = false, .viscous_wall_particles = false});
+    const auto index =
+        boundaries::setup_surface_walls(s, "boundary.ghost", "mirrors fluid at walls");
     const auto& c = s.constants();
     h_ = c.smoothing_length;
     dp_ = c.spacing;
     support_ = c.support_radius;
     g_ = c.template gravity_vector<D>();
     c0_ = s.eos().reference_sound_speed();
-    std::size_t objects = 0;
-    for (const auto& surface : s.wall_surfaces()) {
-      objects = std::max<std::size_t>(objects, surface.group + 1);
-      for (const auto& e : surface.faces) add_to_plane(e, surface.group);
-    }
-    if (planes_.empty())
-      throw InputError("no wall object in /geometry: boundary.ghost mirrors fluid at walls");
+    for (std::size_t f = 0; f < index.faces.size(); ++f)
+      add_to_plane(index.faces[f], index.group[f]);
     motion_.initialise(s);
     if (planes_.size() > 31)
       throw InputError("boundary.ghost handles at most 31 planar wall faces; the scene has " +
                        std::to_string(planes_.size()));
-    names_.resize(objects);
-    for (const auto& surface : s.wall_surfaces()) names_[surface.group] = surface.name;
+    names_ = index.names;
     // Ghosts give no normal force as d -> 0 (x_ig and u_ig . x_ig vanish with d), so a
     // particle that reaches a wall in a fast, thin layer can cross it: such particles are
     // reflected back (position and normal velocity relative to the wall), and counted.

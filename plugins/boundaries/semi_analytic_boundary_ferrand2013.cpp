@@ -1,4 +1,8 @@
 // Semi-analytic walls (Ferrand et al. 2013; seed section 3.4, Di Monaco et al. 2011).
+// Longer than the project's ~400 lines on purpose: one component whose stages (gamma and
+// its gradient, the wall terms, the reflection guard, the force probe) share the per-
+// particle lists of face pairs found in the first; the closed-form integrals live in
+// semi_analytic_wendland{2d,3d}.cpp, the shared surface setup in wall_objects.hpp.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -72,10 +76,6 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
         no_slip_(p.string("viscosity") == "no_slip") {}
 
   void setup(SetupContext<D>& s) override {
-    if (s.constants().periodic())
-      throw InputError(
-          "boundary.semi_analytic does not support periodic domains yet (/domain/periodic); "
-          "use boundary.dummy or boundary.dynamic");
     const auto& c = s.constants();
     h_ = c.smoothing_length;
     dp_ = c.spacing;
@@ -84,23 +84,13 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
     check_wendland(s.kernel());
     c0_ = s.eos().reference_sound_speed();
     nu_ = alpha_ * h_ * c0_ / (2 * (D + 2));
-    boundaries::add_wall_rest_state(s);
     // The marker particles take no part in the fluid's sums: the faces are the wall.
-    s.declare_walls({.particles_in_sums = false, .viscous_wall_particles = false});
-    std::size_t objects = 0;
-    for (const auto& surface : s.wall_surfaces())
-      objects = std::max<std::size_t>(objects, surface.group + 1);
-    grids_.resize(objects);
-    names_.resize(objects);
-    for (const auto& surface : s.wall_surfaces()) {
-      names_[surface.group] = surface.name;
-      for (const auto& f : surface.faces) {
-        faces_.push_back(f);
-        group_.push_back(surface.group);
-      }
-    }
-    if (faces_.empty())
-      throw InputError("no wall object in /geometry: boundary.semi_analytic integrates over walls");
+    auto index =
+        boundaries::setup_surface_walls(s, "boundary.semi_analytic", "integrates over walls");
+    grids_.resize(index.objects());
+    names_ = std::move(index.names);
+    faces_ = std::move(index.faces);
+    group_ = std::move(index.group);
     build_grids();
     motion_.initialise(s);
     current_ = faces_;

@@ -36,6 +36,42 @@ void add_wall_rest_state(SetupContext<D>& s) {
   });
 }
 
+// The planar faces of every wall object at t = 0, with the object of each: the index the
+// wall methods that work on the surface (ghost planes, semi-analytic faces) are built on.
+template <int D>
+struct WallFaceIndex {
+  std::vector<WallElement<D>> faces;
+  std::vector<std::uint32_t> group;  // the object of each face
+  std::vector<std::string> names;    // object names, by group ("" for fluid objects)
+  std::size_t objects() const { return names.size(); }
+};
+
+// The setup the surface wall methods share: periodic domains refused, wall particles kept
+// at rest state as markers outside the fluid's sums (viscous terms skip them), the faces
+// indexed; a scene without wall faces is refused with what the method does with them.
+template <int D>
+WallFaceIndex<D> setup_surface_walls(SetupContext<D>& s, const std::string& method,
+                                     const std::string& what_it_does) {
+  if (s.constants().periodic())
+    throw InputError(method +
+                     " does not support periodic domains yet (/domain/periodic); "
+                     "use boundary.dummy or boundary.dynamic");
+  add_wall_rest_state(s);
+  s.declare_walls({.particles_in_sums = false, .viscous_wall_particles = false});
+  WallFaceIndex<D> index;
+  for (const auto& surface : s.wall_surfaces()) {
+    if (index.names.size() <= surface.group) index.names.resize(surface.group + 1);
+    index.names[surface.group] = surface.name;
+    for (const auto& f : surface.faces) {
+      index.faces.push_back(f);
+      index.group.push_back(surface.group);
+    }
+  }
+  if (index.faces.empty())
+    throw InputError("no wall object in /geometry: " + method + " " + what_it_does);
+  return index;
+}
+
 // Sends a fluid particle that crossed a wall surface back: mirrors it across the
 // surface (depth delta < 0 behind it along the unit normal n into the fluid) and, if it
 // still approaches the wall, reverses its normal velocity relative to the wall velocity

@@ -1,4 +1,6 @@
 // The flumen command: version, plugins, describe, plan, run output, determinism.
+// Over ~400 lines: one test case per command and output of the CLI, kept together so
+// that the whole command surface reads in one place.
 #include <gtest/gtest.h>
 
 #include <map>
