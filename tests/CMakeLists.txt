@@ -81,3 +81,11 @@ add_test(NAME sdk_access_is_checked_at_compile_time
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/compile_checks.cmake)
 set_tests_properties(sdk_access_is_checked_at_compile_time PROPERTIES LABELS unit TIMEOUT 600)
+
+# Every reference of a comment or manifest to docs/physics resolves to a section there.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME physics_references_resolve
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_references.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(physics_references_resolve PROPERTIES LABELS unit TIMEOUT 60)
+endif()

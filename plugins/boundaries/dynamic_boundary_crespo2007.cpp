@@ -70,7 +70,7 @@ void register_dynamic(Registry& registry) {
       {"boundary.dynamic",
        "boundary",
        "dynamic boundary particles: walls evolve density by continuity and the EOS",
-       "Crespo, Gomez-Gesteira & Dalrymple (2007) CMC 5(3):173; PHYSICS.md 5c",
+       "Crespo, Gomez-Gesteira & Dalrymple (2007) CMC 5(3):173; docs/physics/boundaries.md 5c",
        "D rho_w/Dt = sum_f m_f u_wf . grad_w W_wf,  rho_w >= rho0,  p_w = EOS(rho_w)\n"
        "wall particles keep their prescribed position and velocity",
        {wall_viscosity("no_slip",

@@ -13,13 +13,13 @@ namespace {
 // a_a += sum_k (K/beta) x_ak / (r_ak (r_ak - d)) Phi(r_ak) 2 m_k/(m_a + m_k) over wall
 // particles k (Monaghan & Kajtar 2009, eq. 3.1; with d = 0 the original 1/r^2 form,
 // d > 0 the variant of Valizadeh & Monaghan 2015; r - d clipped at 0.01 dp), with
-// Phi(r) = 1.8 (1 - q/2)^4 (1 + 2q), q = r/h (GPUSPH MKForce; PHYSICS.md 5a.iii),
+// Phi(r) = 1.8 (1 - q/2)^4 (1 + 2q), q = r/h (GPUSPH MKForce; docs/physics/boundaries.md 5a (Monaghan & Kajtar)),
 // beta = dp / (wall particle spacing) = 1 for the lattice walls, and K = g H_max by
 // default (GPUSPH MK_K). The walls take no part in the SPH sums: name fluid.continuity
 // and fluid.momentum with "walls": "exclude". Wall state is set to p = 0, rho = rho0.
 // Wall normals turn with their object's rigid motion (boundaries::WallObjectMotion).
 // "form": "kos1999" is instead the normal force of Monaghan & Kos (1999) with a
-// tangential factor (pysph MonaghanBoundaryForce; PHYSICS.md 5a.ii): with n_k the wall
+// tangential factor (pysph MonaghanBoundaryForce; docs/physics/boundaries.md 5a (Monaghan & Kos)): with n_k the wall
 // normal of wall particle k (of the nearest face of its object), y = x_ik . n_k > 0,
 // x = |x_ik - y n_k| < dp, q = y/h,
 //   a_i += m_k/(m_i + m_k) Gamma(q) (1 - x/dp) (0.02 c0^2 / y) n_k,
@@ -201,7 +201,7 @@ void register_repulsive(Registry& registry) {
        "repulsive force from wall particles (Monaghan & Kajtar 2009, or Monaghan & Kos 1999); "
        "walls excluded from SPH sums",
        "Monaghan & Kajtar (2009) CPC 180:1811, eq. 3.1; Monaghan & Kos (1999) J. Waterw. Port "
-       "Coastal Ocean Eng. 125:145; PHYSICS.md 5a",
+       "Coastal Ocean Eng. 125:145; docs/physics/boundaries.md 5a",
        "kajtar2009: a_i += sum_k (K/beta) x_ik / (r_ik (r_ik - d)) Phi(r_ik) 2 m_k/(m_i + m_k)\n"
        "            Phi = 1.8 (1 - q/2)^4 (1 + 2q),  K = g H_max by default\n"
        "kos1999:    a_i += m_k/(m_i + m_k) Gamma(y/h) (1 - x/dp) (0.02 c0^2 / y) n_k,\n"

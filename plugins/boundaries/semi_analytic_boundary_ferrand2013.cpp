@@ -24,9 +24,9 @@ namespace {
 // The wall is the set of surface elements s of the wall objects (segments in 2D,
 // polygons in 3D, normal n_s into the fluid). The kernel support of fluid particle a is
 // cut by the wall; with Gamma_as the kernel mass behind s and G_as = int_s W dS (closed
-// forms of PHYSICS.md 5d.1, Wendland C2 only), gamma_a = 1 - sum_s Gamma_as and
+// forms of docs/physics/boundaries.md 5d.1, Wendland C2 only), gamma_a = 1 - sum_s Gamma_as and
 // grad gamma_as = G_as n_s. Unified semi-analytic walls of Ferrand et al. (2013), IJNMF
-// 71:446 (PHYSICS.md 5d.2), with the particle sums of fluid.continuity and fluid.momentum
+// 71:446 (docs/physics/boundaries.md 5d.2), with the particle sums of fluid.continuity and fluid.momentum
 // ("walls": "exclude"; viscosity with free slip; the wall particles only mark objects):
 //   Du_a/Dt = g + (1/gamma_a) [ (particle sums) + (wall pressure term) + (wall viscosity) ]
 //   Drho_a/Dt = (1/gamma_a) [ (particle sums) - rho_a sum_s (u_a - u_s) . n_s G_as ]
@@ -42,7 +42,7 @@ namespace {
 //   p_sa(x') = max(p_a + rho_a (g - a_s).(x' - x_a), 0)
 // (zero pressure above the level where it vanishes, e.g. a dry wall above the free
 // surface), integrated exactly over each face with the first moment of W (the face is
-// clipped at the zero-pressure line; PHYSICS.md 5d.1 edge integrals).
+// clipped at the zero-pressure line; docs/physics/boundaries.md 5d.1 edge integrals).
 // Wall pressure term. Ferrand's form ("ferrand") is
 //   sum_s rho_s (p_a/rho_a^2 + p_s/rho_s^2) G_as n_s  (here with rho_s = rho_a, p_s = p_sa).
 // Its uniform part p_a cancels against the particle sum -(p_a/rho_a^2) sum_b m_b grad W_ab
@@ -443,7 +443,7 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
           const double mu = h_ * un * q.delta / (q.delta * q.delta + 0.01 * h_ * h_);
           sum_a += (-alpha_ * c0_ * mu * q.surface) * n;
         }
-        // No slip: -2 nu (u_a - u_s) / delta_as G_as (PHYSICS.md 5d.2, delta_as >= dp/2),
+        // No slip: -2 nu (u_a - u_s) / delta_as G_as (docs/physics/boundaries.md 5d.2, delta_as >= dp/2),
         // nu = alpha h c0 / (2 (d + 2)) (Monaghan 2005, Rep. Prog. Phys. 68:1703).
         if (no_slip_) sum_a -= (2 * nu_ * q.surface / std::max(q.delta, 0.5 * dp_)) * uas;
       }
@@ -592,7 +592,7 @@ void register_semi_analytic(Registry& registry) {
        "semi-analytic walls: kernel renormalisation gamma and wall integrals over segments "
        "(2D) and polygons (3D), gamma evolved in time",
        "Ferrand et al. (2013) IJNMF 71:446; seed section 3.4 (Di Monaco et al. 2011); "
-       "PHYSICS.md 5d",
+       "docs/physics/boundaries.md 5d",
        "gamma_a = 1 - sum_s Gamma_as,  grad gamma_a = sum_s G_as n_s,  G_as = int_s W dS\n"
        "Du_a/Dt = g + (1/gamma_a) [particle sums + wall pressure term + wall viscosity]\n"
        "D rho_a/Dt = (1/gamma_a) [particle sums - rho_a sum_s (u_a - u_s) . n_s G_as]",

@@ -11,7 +11,7 @@ namespace flumen::semi_analytic {
 double segment_volume_integral(double delta, double t0, double t1, double h);
 
 // G_as = integral of W over the segment, so that grad gamma_as = G_as n_s with n_s the
-// unit normal into the fluid (Ferrand et al. 2013; PHYSICS.md 5d.1).
+// unit normal into the fluid (Ferrand et al. 2013; docs/physics/boundaries.md 5d.1).
 double segment_surface_integral(double delta, double t0, double t1, double h);
 
 // First moment along the segment, int_s tau W dS with tau measured from the foot of the

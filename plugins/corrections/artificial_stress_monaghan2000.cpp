@@ -7,7 +7,7 @@
 namespace flumen {
 namespace {
 
-// Adds the term R_ij f_ij^n to the momentum bracket (PHYSICS.md 2.8; seed section 3.3):
+// Adds the term R_ij f_ij^n to the momentum bracket (docs/physics/fluid.md 2.8; seed section 3.3):
 //   Du_i/Dt += -sum_j m_j R_ij f_ij^n grad_i W_ij,  f_ij = W(r_ij)/W(dp),  R_ij = R_i + R_j,
 //   R_i = eps_neg |p_i|/rho_i^2 for p_i < 0,  eps_pos p_i/rho_i^2 for p_i > 0,
 // with n = 4, eps_neg = 0.2, eps_pos = 0.01 (the values DualSPHysics uses; Monaghan 2000,
@@ -90,7 +90,7 @@ void register_artificial_stress(Registry& registry) {
        "correction",
        "Monaghan artificial stress against the tensile instability (negative pressures)",
        "Monaghan (2000) J. Comput. Phys. 159:290; Gray, Monaghan & Swift (2001) CMAME 190:6641; "
-       "PHYSICS.md 2.8",
+       "docs/physics/fluid.md 2.8",
        "Du_i/Dt += -sum_j m_j (R_i + R_j) f_ij^n grad_i W_ij,  f_ij = W(r_ij)/W(dp)\n"
        "R_i = eps_neg |p_i|/rho_i^2 (p_i < 0),  eps_pos p_i/rho_i^2 (p_i > 0)",
        {number("epsilon_negative", 0.2, "-", "eps for p < 0", 0, 10),

@@ -14,10 +14,10 @@ namespace {
 
 // Each rate evaluation, before the rates (phase state), every fluid particle i gets
 //   L_i = A_i^-1,  A_i = sum_j V_j grad_i W_ij (x) (x_j - x_i)
-// (seed slides 40-41; Randles & Libersky 1996; Bonet & Lok 1999; PHYSICS.md 2.10), over
+// (seed slides 40-41; Randles & Libersky 1996; Bonet & Lok 1999; docs/physics/fluid.md 2.10), over
 // all neighbours or fluid ones only (`walls`), V_j = m_j/rho_j. Wall particles get the
 // identity, the uncorrected gradient, and so does a fluid particle where A_i is not to
-// be trusted (PHYSICS.md 2.10 guard): |det A_i| < min_determinant (A = I on a full
+// be trusted (docs/physics/fluid.md 2.10 guard): |det A_i| < min_determinant (A = I on a full
 // lattice) or fewer neighbours within the support than min_neighbour_fraction of a full
 // lattice support, (pi R^2 or 4/3 pi R^3)/dp^d, e.g. isolated particles, a thin jet. Stages that
 // name "gradient_correction": true (fluid.continuity, fluid.momentum, or a plugin's own, through
@@ -107,7 +107,7 @@ void register_kernel_gradient(Registry& registry) {
        "correction",
        "first-order kernel-gradient correction L_i for the stages that ask for it",
        "seed slides 40-41; Randles & Libersky (1996) CMAME 139:375; Bonet & Lok (1999) CMAME "
-       "180:97; PHYSICS.md 2.10",
+       "180:97; docs/physics/fluid.md 2.10",
        "A_i = sum_j V_j grad_i W_ij (x) (x_j - x_i),  L_i = A_i^-1,  V_j = m_j/rho_j\n"
        "(L_i = I where |det A_i| < min_determinant or too few neighbours: a fallback,\n"
        "counted in summary.json)\n"

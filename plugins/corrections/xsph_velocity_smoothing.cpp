@@ -8,7 +8,7 @@ namespace {
 // XSPH (Monaghan 1989; seed eq. 36): after each step the particle moves by
 //   dt eps sum_j m_j (u_j - u_i) / rho_ij W_ij,  rho_ij = (rho_i + rho_j)/2,
 // over fluid neighbours, i.e. it is carried at the smoothed velocity; momentum and
-// continuity keep u_i (PHYSICS.md 2.7: eps = 0.5 as GPUSPH; 0.25-0.5). Pairwise
+// continuity keep u_i (docs/physics/fluid.md 2.7: eps = 0.5 as GPUSPH; 0.25-0.5). Pairwise
 // antisymmetric, so the centre of mass is not moved.
 template <int D>
 class XsphVelocitySmoothing final : public Component<D> {
@@ -61,7 +61,7 @@ void register_xsph(Registry& registry) {
       {"correction.xsph",
        "correction",
        "XSPH: particles move with the velocity smoothed over their neighbours",
-       "seed eq. (36); Monaghan (1989) J. Comput. Phys. 82:1; PHYSICS.md 2.7",
+       "seed eq. (36); Monaghan (1989) J. Comput. Phys. 82:1; docs/physics/fluid.md 2.7",
        "dx_i/dt = u_i + eps sum_j m_j (u_j - u_i) / rho_ij W_ij,  rho_ij = (rho_i + rho_j)/2",
        {number("epsilon", 0.5, "-", "smoothing factor eps (0.25-0.5)", 0, 1)}});
 }

@@ -13,7 +13,7 @@ namespace {
 //   fourtakas:          psi_ij = rho_j - rho_i - rho^H_ji     (Fourtakas et al. 2019),
 // where rho^H_ji = rho0 g (z_i - z_j) / c0^2 is the hydrostatic density difference,
 // linearised: the exact rho0[(1 + rho0 g z_ij/B)^(1/gamma) - 1] differs by a relative
-// O(rho0 g z_ij/B) < 1e-2 x it over a kernel support (PHYSICS.md 2.6). The flux is
+// O(rho0 g z_ij/B) < 1e-2 x it over a kernel support (docs/physics/fluid.md 2.6). The flux is
 // antisymmetric, so total mass is conserved. Accumulates density_rate of fluid particles.
 template <int D>
 class DensityDiffusion final : public Component<D> {
@@ -78,7 +78,7 @@ FLUMEN_PLUGIN(flumen_diffusion, registry) {
        "diffusion",
        "delta-SPH density diffusion between fluid particles",
        "Molteni & Colagrossi (2009) CPC 180:861; Fourtakas et al. (2019) Comput. Fluids "
-       "190:346; PHYSICS.md 2.6",
+       "190:346; docs/physics/fluid.md 2.6",
        "D rho_i/Dt += 2 delta h c0 sum_j psi_ij (x_ji . grad_i W_ij)/(r_ij^2 + 0.01 h^2) V_j\n"
        "molteni_colagrossi: psi_ij = rho_j - rho_i\n"
        "fourtakas:          psi_ij = rho_j - rho_i - rho0 g (z_i - z_j)/c0^2",

@@ -1,4 +1,4 @@
-// Tait (Cole) equation of state (seed eq. 34 with K = 1 and p0 = B; PHYSICS.md 2.5).
+// Tait (Cole) equation of state (seed eq. 34 with K = 1 and p0 = B; docs/physics/fluid.md 2.5).
 #include <cmath>
 
 #include "flumen/error.hpp"
@@ -46,7 +46,7 @@ class TaitEquationOfState final : public EquationOfState {
   double reference_sound_speed() const override { return c0_; }
   double reference_density() const override { return rho0_; }
   // e(rho) = (B/rho0)[(rho/rho0)^(gamma-1)/(gamma-1) + rho0/rho] - (B/rho0) gamma/(gamma-1)
-  //          + p_b (1/rho0 - 1/rho)   (PHYSICS.md 9.4; de/drho = p/rho^2).
+  //          + p_b (1/rho0 - 1/rho)   (docs/physics/diagnostics.md 9.4; de/drho = p/rho^2).
   double elastic_energy(double rho) const override {
     return b_ / rho0_ * (std::pow(rho / rho0_, gamma_ - 1) / (gamma_ - 1) + rho0_ / rho) -
            b_ / rho0_ * gamma_ / (gamma_ - 1) + pb_ * (1 / rho0_ - 1 / rho);

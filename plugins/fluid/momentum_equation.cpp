@@ -43,7 +43,7 @@ class MomentumEquation final : public Component<D> {
  private:
   // With the correction, grad_i W_ij -> (L_i + L_j)/2 grad_i W_ij, still antisymmetric
   // in i, j, so that linear momentum stays conserved (the symmetrised corrected gradient
-  // of Bonet & Lok 1999, sect. 3; PHYSICS.md 2.10 offers it as an option).
+  // of Bonet & Lok 1999, sect. 3; docs/physics/fluid.md 2.10 offers it as an option).
   template <bool Corrected>
   void run(StepContext<D>& c) const {
     const auto x = c[x_];

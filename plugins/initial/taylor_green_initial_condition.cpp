@@ -52,7 +52,7 @@ void register_taylor_green(Registry& registry) {
       {"initial.taylor_green",
        "initial",
        "Taylor-Green vortex velocity and pressure for the fluid at t = 0 (2D)",
-       "Taylor & Green (1937) Proc. R. Soc. A 158:499; PHYSICS.md 9.2",
+       "Taylor & Green (1937) Proc. R. Soc. A 158:499; docs/physics/diagnostics.md 9.2",
        "u = U sin(k x) cos(k y),  v = -U cos(k x) sin(k y),  k = 2 pi / L\n"
        "p = p(rho0) + rho0 U^2/4 [cos(2kx) + cos(2ky)],  rho = EOS^-1(p)\n"
        "kinetic energy decays as exp(-16 pi^2 nu t / L^2)",

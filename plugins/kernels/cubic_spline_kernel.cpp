@@ -8,7 +8,7 @@ namespace flumen::kernels {
 namespace {
 
 // w(q) = 1 - 1.5 q^2 + 0.75 q^3 (q < 1), 0.25 (2 - q)^3 (1 <= q < 2), 0 beyond;
-// sigma = 2/3, 10/(7 pi), 1/pi in 1D, 2D, 3D (seed eq. 10; PHYSICS.md 1.1).
+// sigma = 2/3, 10/(7 pi), 1/pi in 1D, 2D, 3D (seed eq. 10; docs/physics/kernels.md 1.1).
 struct CubicSplineKernel {
   static constexpr double kSupport = 2.0;
   double sigma(int d) const {

@@ -8,9 +8,9 @@ namespace flumen::kernels {
 namespace {
 
 // w(q) = exp(-q^2) for q < 3. The seed's eq. (9) constant 1/sqrt(pi) is the 1D one
-// (PHYSICS.md erratum 1); the n-D constant is pi^(-d/2), divided by the mass I_d kept
+// (docs/physics/README.md, erratum 1); the n-D constant is pi^(-d/2), divided by the mass I_d kept
 // inside q < 3 (renormalised), or with w shifted by exp(-9) so W(3h) = 0 (continuous).
-// I_1 = erf 3, I_2 = 1 - e^-9, I_3 = erf 3 - (6/sqrt(pi)) e^-9 (PHYSICS.md 1.2).
+// I_1 = erf 3, I_2 = 1 - e^-9, I_3 = erf 3 - (6/sqrt(pi)) e^-9 (docs/physics/kernels.md 1.2).
 struct GaussianKernel {
   static constexpr double kSupport = 3.0;
   bool continuous = false;
@@ -42,7 +42,7 @@ void register_gaussian(Registry& registry) {
       {"kernel.gaussian",
        "kernel",
        "Gaussian truncated at 3h and renormalised in 1D/2D/3D",
-       "seed eq. (9) with the n-D constant pi^(-d/2) (PHYSICS.md 1.2)",
+       "seed eq. (9) with the n-D constant pi^(-d/2) (docs/physics/kernels.md 1.2)",
        "W(r, h) = pi^(-d/2) / (I_d h^d) exp(-q^2), q = r/h < 3\n"
        "I_1 = erf 3, I_2 = 1 - exp(-9), I_3 = erf 3 - (6/sqrt(pi)) exp(-9)",
        {choice("variant", "renormalised", {"renormalised", "continuous"},

@@ -9,7 +9,7 @@ namespace {
 
 // w(q) = (3 - q)^5 - 6 (2 - q)^5 + 15 (1 - q)^5, each term only where its base is
 // positive; w'(q) = -5 (3 - q)^4 + 30 (2 - q)^4 - 75 (1 - q)^4 likewise;
-// sigma = 1/120, 7/(478 pi), 1/(120 pi) (PHYSICS.md 1.3; Liu & Liu's 3D 3/(359 pi) is
+// sigma = 1/120, 7/(478 pi), 1/(120 pi) (docs/physics/kernels.md 1.3; Liu & Liu's 3D 3/(359 pi) is
 // 0.28 % off).
 struct QuinticSplineKernel {
   static constexpr double kSupport = 3.0;
@@ -40,7 +40,7 @@ void register_quintic_spline(Registry& registry) {
       {"kernel.quintic_spline",
        "kernel",
        "quintic spline, support 3h; closer to the Gaussian than the cubic; use h = 1.0-1.3 dp",
-       "Morris, Fox & Zhu (1997) J. Comput. Phys. 136:214; PHYSICS.md 1.3",
+       "Morris, Fox & Zhu (1997) J. Comput. Phys. 136:214; docs/physics/kernels.md 1.3",
        "W(r, h) = sigma_d / h^d w(q), q = r/h < 3\n"
        "w = (3 - q)^5 - 6 (2 - q)^5 + 15 (1 - q)^5 (each term where its base is positive)\n"
        "sigma_d = 1/120, 7/(478 pi), 1/(120 pi) (d = 1, 2, 3)",

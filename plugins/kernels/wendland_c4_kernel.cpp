@@ -10,7 +10,7 @@ namespace {
 // 2D/3D: w(q) = (1 - q/2)^6 (1 + 3q + 35q^2/12), w'(q) = -(14/3) q (1 + 2.5q) (1 - q/2)^5,
 //        sigma = 9/(4 pi), 495/(256 pi);
 // 1D:    w(q) = (1 - q/2)^5 (1 + 2.5q + 2q^2), w'(q) = -(7/2) q (1 + 2q) (1 - q/2)^4,
-//        sigma = 3/4 (PHYSICS.md 1.5; Dehnen & Aly 2012, table 1).
+//        sigma = 3/4 (docs/physics/kernels.md 1.5; Dehnen & Aly 2012, table 1).
 struct WendlandC4Kernel {
   static constexpr double kSupport = 2.0;
   bool one_d = false;
@@ -39,7 +39,7 @@ void register_wendland_c4(Registry& registry) {
        "kernel",
        "Wendland C4, support 2h; no pairing instability, smoother than C2; use h = 1.5-2.5 dp",
        "Wendland (1995) Adv. Comput. Math. 4:389; Dehnen & Aly (2012) MNRAS 425:1068; "
-       "PHYSICS.md 1.5",
+       "docs/physics/kernels.md 1.5",
        "W(r, h) = sigma_d / h^d w(q), q = r/h < 2\n"
        "2D, 3D: w = (1 - q/2)^6 (1 + 3q + 35 q^2/12), sigma_d = 9/(4 pi), 495/(256 pi)\n"
        "1D:     w = (1 - q/2)^5 (1 + 2.5q + 2q^2), sigma_1 = 3/4",

@@ -7,7 +7,7 @@
 namespace flumen {
 namespace {
 
-// Every `interval` seconds of simulated time, over the fluid particles (PHYSICS.md 9.4):
+// Every `interval` seconds of simulated time, over the fluid particles (docs/physics/diagnostics.md 9.4):
 //   M = sum m_i,  P = sum m_i u_i,
 //   E = K + V + U,  K = sum m_i |u_i|^2/2,  V = -sum m_i g . x_i,  U = sum m_i e(rho_i),
 // e(rho) = int p/rho^2 drho from rho0 (the elastic energy of the EOS), the largest
@@ -90,7 +90,7 @@ void register_conservation(Registry& registry) {
        "probe",
        "mass, momentum, energy (kinetic, potential, elastic), largest density deviation and "
        "the extent of the fluid",
-       "PHYSICS.md 9.4 (conservation checks, elastic energy e(rho))",
+       "docs/physics/diagnostics.md 9.4 (conservation checks, elastic energy e(rho))",
        "M = sum m_i,  P = sum m_i u_i,  E = sum m_i (|u_i|^2/2 - g . x_i + e(rho_i)),\n"
        "e(rho) = int_rho0^rho p/rho'^2 drho',  max |rho_i/rho0 - 1|,  min/max of x_i",
        {text("name", "conservation", "probe name: writes probes/<name>.csv"),

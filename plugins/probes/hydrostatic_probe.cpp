@@ -6,7 +6,7 @@
 namespace flumen {
 namespace {
 
-// At the end of the run, over the fluid particles (PHYSICS.md 9.3, 5c still-water test):
+// At the end of the run, over the fluid particles (docs/physics/diagnostics.md 9.3, 5c still-water test):
 //   pressure_l2 = sqrt( sum (p_i - p_h(z_i))^2 / sum p_h(z_i)^2 ),
 //   p_h(z) = rho0 |g| (surface - z) + p(rho0),  z the coordinate along -g,
 //   max_speed = max |u_i| / sqrt(|g| (surface - bottom)),
@@ -62,7 +62,7 @@ void register_hydrostatic(Registry& registry) {
        "probe",
        "still water: pressure error against the hydrostatic profile and the largest speed, at "
        "the end of the run (summary figures)",
-       "PHYSICS.md 9.3 (relative L2), 5c (still-water test)",
+       "docs/physics/diagnostics.md 9.3 (relative L2), 5c (still-water test)",
        "pressure_l2 = sqrt(sum (p_i - p_h(z_i))^2 / sum p_h(z_i)^2),  p_h = rho0 |g| (surface - "
        "z)\n"
        "max_speed = max |u_i| / sqrt(|g| (surface - bottom))",

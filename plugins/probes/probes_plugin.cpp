@@ -57,7 +57,7 @@ class FrontProbe final : public Component<D> {
 //   F = sum_{k in object} m_k a_k,
 //   a_k = -sum_{f fluid} m_f (p_k/rho_k^2 + p_f/rho_f^2) grad_k W_kf,
 // the reaction of the pressure term the fluid feels (pairwise antisymmetry; DualSPHysics
-// FtPartsSumAce, PHYSICS.md 7.1), with the neighbour list of the last rate evaluation.
+// FtPartsSumAce, docs/physics/coupling.md 7.1), with the neighbour list of the last rate evaluation.
 // Writes probes/<name>.csv with fx, fy (, fz) in N (N per metre of span in 2D).
 template <int D>
 class WallForceProbe final : public Component<D> {
@@ -265,7 +265,7 @@ FLUMEN_PLUGIN(flumen_probes, registry) {
       {"probe.wall_force",
        "probe",
        "pressure force and torque of the fluid on a wall object",
-       "reaction of seed eq. (32) on wall particles; PHYSICS.md 7.1",
+       "reaction of seed eq. (32) on wall particles; docs/physics/coupling.md 7.1",
        "F = sum_k m_k a_k,  a_k = -sum_f m_f (p_k/rho_k^2 + p_f/rho_f^2) grad_k W_kf\n"
        "T = sum_k (x_k - c) x m_k a_k",
        {required(text("object", "", "name of the wall object (geometry /name)")),

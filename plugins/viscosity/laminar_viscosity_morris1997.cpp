@@ -8,7 +8,7 @@ namespace flumen {
 namespace {
 
 // Du_i/Dt += sum_j m_j (mu_i + mu_j)/(rho_i rho_j) (x_ij . grad_i W_ij)/(r_ij^2 + eta^2) u_ij
-// with mu = rho nu and eta^2 = 0.01 h^2 (Morris, Fox & Zhu 1997, eq. 8; PHYSICS.md 2.4);
+// with mu = rho nu and eta^2 = 0.01 h^2 (Morris, Fox & Zhu 1997, eq. 8; docs/physics/fluid.md 2.4);
 // x_ij . grad_i W_ij = F_ij r_ij^2 <= 0 drives u_i toward u_j, pair by pair
 // antisymmetric, so it conserves momentum. No-slip walls (the boundary component's "viscosity"): a
 // wall particle w enters with the velocity 2 u_w - u~_w, u~_w = sum_f u_f W_wf / sum_f W_wf over
@@ -109,7 +109,7 @@ void register_laminar(Registry& registry) {
        "viscosity",
        "laminar (physical) viscosity, constant kinematic viscosity nu",
        "Morris, Fox & Zhu (1997) J. Comput. Phys. 136:214, eq. 8; Adami, Hu & Adams (2012) "
-       "eqs. 22-23 for no-slip walls; PHYSICS.md 2.4",
+       "eqs. 22-23 for no-slip walls; docs/physics/fluid.md 2.4",
        "Du_i/Dt += sum_j m_j (mu_i + mu_j)/(rho_i rho_j) (x_ij . grad_i W_ij)/(r_ij^2 + 0.01 h^2) "
        "u_ij\n"
        "mu = rho nu; no-slip wall particle w: u = 2 u_w - sum_f u_f W_wf / sum_f W_wf\n"

@@ -32,7 +32,7 @@ TEST(TaitEquationOfState, PressureInverseAndEnergy) {
   for (double rho : {990.0, 1000.0, 1003.0, 1030.0}) {
     EXPECT_NEAR(eos->density_of(eos->pressure_of(rho)), rho, 1e-10 * rho);
     EXPECT_NEAR(eos->sound_speed(rho), 30.0 * std::pow(rho / 1000, 3.0), 1e-12 * 30);
-    // de/drho = p/rho^2 by central differences (PHYSICS.md 9.4).
+    // de/drho = p/rho^2 by central differences (docs/physics/diagnostics.md 9.4).
     const double d = 1e-3;
     const double fd = (eos->elastic_energy(rho + d) - eos->elastic_energy(rho - d)) / (2 * d);
     EXPECT_NEAR(fd, eos->pressure_of(rho) / (rho * rho), 1e-6 * (1 + std::abs(fd)));

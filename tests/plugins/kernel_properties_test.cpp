@@ -1,4 +1,4 @@
-// Generic kernel harness over every registered kernel (seed eqs. 5-8, 15-16; PHYSICS.md 1.6).
+// Generic kernel harness over every registered kernel (seed eqs. 5-8, 15-16; docs/physics/kernels.md 1.6).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -142,7 +142,7 @@ TEST(KernelHarness, BatchEqualsScalarAndGradientIsAntisymmetric) {
 // with S0 = sum V W, S2 = sum V W r^2 and A = -sum V F x_ij (x) x_ij. Their continuum
 // values are 1, M2 = integral of r^2 W dV, and I. So, with delta the relative
 // deviation of lattice sums from integrals (1-2 % at h/dp = 1.3 for the cubic spline,
-// PHYSICS.md 1.6; we allow delta = 3 %):
+// docs/physics/kernels.md 1.6; we allow delta = 3 %):
 //   |<f> - f| <= 4 M2 + delta (f + 4 M2),   |<grad f> - grad f| <= delta |grad f|.
 TEST(KernelHarness, ParticleApproximationOfQuadraticOnLattice) {
   const double delta = 0.03;

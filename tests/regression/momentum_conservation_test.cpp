@@ -1,5 +1,5 @@
 // Generic harness: every pairwise force component conserves total linear momentum on a
-// disordered, periodic particle set (PHYSICS.md 9.4).
+// disordered, periodic particle set (docs/physics/diagnostics.md 9.4).
 #include <gtest/gtest.h>
 
 #include <cmath>

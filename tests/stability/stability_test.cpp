@@ -14,7 +14,7 @@ namespace {
 constexpr double kG = 9.81;
 
 // Largest rise of the total energy between two samples, and overall, as fractions of
-// `scale` (a dissipative scheme only loses energy; PHYSICS.md 9.4).
+// `scale` (a dissipative scheme only loses energy; docs/physics/diagnostics.md 9.4).
 struct EnergyRise {
   double step = 0, overall = 0;
 };
@@ -110,7 +110,7 @@ TEST(Stability, DamBreakThroughImpactAndReentry) {
 
 TEST(Stability, CoarseDamBreakAtTheCflLimit) {
   // Given the same dam break with 10 particles across the column and CFL 0.3, the
-  // upper end of the usual range (PHYSICS.md 3.4: 0.1-0.3, Monaghan & Kos 0.3),
+  // upper end of the usual range (docs/physics/integration.md 3.4: 0.1-0.3, Monaghan & Kos 0.3),
   auto scene = long_dam_break();
   scene["discretisation"]["spacing"] = 0.0146;
   scene["integrator"]["cfl"] = 0.3;

@@ -1,4 +1,4 @@
-// Cell-linked-list neighbour pairs against brute force (PHYSICS.md 4.8).
+// Cell-linked-list neighbour pairs against brute force (docs/physics/neighbours.md 4.8).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 // Semi-analytic wall integrals (Wendland C2, 2D segments and 3D polygons) against the
-// brute-force and exact values of PHYSICS.md 5d.1.
+// brute-force and exact values of docs/physics/boundaries.md 5d.1.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +12,7 @@ namespace {
 
 TEST(SemiAnalytic2D, FlatWallAndCornerMatchBruteForce) {
   // gamma = 1 - Gamma for a long flat wall, and for a 90-degree corner (two walls), with the
-  // brute-force area integrals of docs/verify/sa2d.py (which agree to 2e-6).
+  // brute-force area integrals of docs/physics/verify/sa2d.py (which agree to 2e-6).
   for (double h : {1.0, 0.013}) {
     EXPECT_NEAR(1 - segment_volume_integral(0.5 * h, -10 * h, 10 * h, h), 0.823497, 2e-6);
     EXPECT_NEAR(1 - segment_volume_integral(1.0 * h, -10 * h, 10 * h, h), 0.971491, 2e-6);
@@ -30,7 +30,7 @@ TEST(SemiAnalytic2D, ParticleOnAWallSeesHalfItsSupport) {
 }
 
 TEST(SemiAnalytic2D, SurfaceIntegralIsTheGradientOfGamma) {
-  // d gamma / d delta = G_as for a flat wall (PHYSICS.md 5d.1: 0.25359472 at delta = 0.8 h).
+  // d gamma / d delta = G_as for a flat wall (docs/physics/boundaries.md 5d.1: 0.25359472 at delta = 0.8 h).
   for (double h : {1.0, 0.02}) {
     const double d = 0.8 * h, e = 1e-6 * h;
     const double fd = (segment_volume_integral(d - e, -10 * h, 10 * h, h) -
@@ -52,7 +52,7 @@ PolygonIntegrals triangle(double px, double py, double d, double h, bool volume)
 }
 
 TEST(SemiAnalytic3D, TriangleSurfaceIntegralMatchesBruteForce) {
-  // int_T W dS for the triangle of docs/verify/sa3d.py, particle 0.6 h above the plane:
+  // int_T W dS for the triangle of docs/physics/verify/sa3d.py, particle 0.6 h above the plane:
   // projection inside 0.13823968, outside 0.00576662 (brute force, itself about 1e-7 off:
   // the edge formula of the spec, with more quadrature points, gives 0.13823958).
   for (double h : {1.0, 0.02}) {
@@ -65,7 +65,7 @@ TEST(SemiAnalytic3D, TriangleSurfaceIntegralMatchesBruteForce) {
 
 TEST(SemiAnalytic3D, FlatWallOfSmallSquaresGivesTheExactGamma) {
   // gamma of a particle above a flat wall tiled by unit squares (as flumen cuts box faces),
-  // against the exact 1 - int_{z<-d} W dV of PHYSICS.md 5d.1; also the sum of G over the
+  // against the exact 1 - int_{z<-d} W dV of docs/physics/boundaries.md 5d.1; also the sum of G over the
   // squares against the exact plane value 2 pi sigma3 P(d) / h, via d gamma / d d.
   for (double d : {0.1, 0.5, 1.2}) {
     const double exact[3] = {0.5745656, 0.8275833, 0.9920538};
