@@ -84,7 +84,8 @@ void register_dummy(Registry& registry) {
       {"boundary.dummy",
        "boundary",
        "fixed dummy wall particles, pressure extrapolated from the fluid with the hydrostatic term",
-       "Adami, Hu & Adams (2012) J. Comput. Phys. 231:7057, eqs. 27-28; docs/physics/boundaries.md 5c",
+       "Adami, Hu & Adams (2012) J. Comput. Phys. 231:7057, eqs. 27-28; "
+       "docs/physics/boundaries.md 5c",
        "p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf] / sum_f W_wf,  rho_w = "
        "EOS^-1(p_w)\n"
        "(p_w = 0, rho_w = rho0 without fluid neighbours)",

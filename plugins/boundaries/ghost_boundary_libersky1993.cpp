@@ -11,7 +11,8 @@ namespace flumen {
 namespace {
 
 // Every fluid particle j within the support of a planar wall (point x_w, unit normal n
-// into the fluid, d_j = (x_j - x_w).n) has a ghost g (Libersky et al. 1993; docs/physics/boundaries.md 5b):
+// into the fluid, d_j = (x_j - x_w).n) has a ghost g (Libersky et al. 1993;
+// docs/physics/boundaries.md 5b):
 //   x_g = x_j - 2 d_j n,  rho_g = rho_j,  m_g = m_j,
 //   p_g = p_j - 2 d_j rho_j (g - a_w).n   (hydrostatic correction; off: p_g = p_j),
 //   free slip u_g = u_j - 2 [(u_j - u_w).n] n,  no slip u_g = 2 u_w - u_j.
@@ -347,7 +348,8 @@ void register_ghost(Registry& registry) {
       {"boundary.ghost",
        "boundary",
        "mirror (ghost) particles at planar walls and box corners; walls excluded from SPH sums",
-       "Libersky et al. (1993) J. Comput. Phys. 109:67; seed slide 44; docs/physics/boundaries.md 5b",
+       "Libersky et al. (1993) J. Comput. Phys. 109:67; seed slide 44; "
+       "docs/physics/boundaries.md 5b",
        "ghost g of fluid particle j at a wall (normal n, distance d_j):\n"
        "x_g = x_j - 2 d_j n,  rho_g = rho_j,  m_g = m_j,  p_g = p_j - 2 d_j rho_j (g - a_w) . n\n"
        "free slip: u_g = u_j - 2 [(u_j - u_w) . n] n;  no slip: u_g = 2 u_w - u_j",

@@ -13,15 +13,14 @@ namespace {
 // a_a += sum_k (K/beta) x_ak / (r_ak (r_ak - d)) Phi(r_ak) 2 m_k/(m_a + m_k) over wall
 // particles k (Monaghan & Kajtar 2009, eq. 3.1; with d = 0 the original 1/r^2 form,
 // d > 0 the variant of Valizadeh & Monaghan 2015; r - d clipped at 0.01 dp), with
-// Phi(r) = 1.8 (1 - q/2)^4 (1 + 2q), q = r/h (GPUSPH MKForce; docs/physics/boundaries.md 5a (Monaghan & Kajtar)),
-// beta = dp / (wall particle spacing) = 1 for the lattice walls, and K = g H_max by
-// default (GPUSPH MK_K). The walls take no part in the SPH sums: name fluid.continuity
-// and fluid.momentum with "walls": "exclude". Wall state is set to p = 0, rho = rho0.
-// Wall normals turn with their object's rigid motion (boundaries::WallObjectMotion).
-// "form": "kos1999" is instead the normal force of Monaghan & Kos (1999) with a
-// tangential factor (pysph MonaghanBoundaryForce; docs/physics/boundaries.md 5a (Monaghan & Kos)): with n_k the wall
-// normal of wall particle k (of the nearest face of its object), y = x_ik . n_k > 0,
-// x = |x_ik - y n_k| < dp, q = y/h,
+// Phi(r) = 1.8 (1 - q/2)^4 (1 + 2q), q = r/h (GPUSPH MKForce; docs/physics/boundaries.md 5a
+// (Monaghan & Kajtar)), beta = dp / (wall particle spacing) = 1 for the lattice walls, and K = g
+// H_max by default (GPUSPH MK_K). The walls take no part in the SPH sums: name fluid.continuity and
+// fluid.momentum with "walls": "exclude". Wall state is set to p = 0, rho = rho0. Wall normals turn
+// with their object's rigid motion (boundaries::WallObjectMotion). "form": "kos1999" is instead the
+// normal force of Monaghan & Kos (1999) with a tangential factor (pysph MonaghanBoundaryForce;
+// docs/physics/boundaries.md 5a (Monaghan & Kos)): with n_k the wall normal of wall particle k (of
+// the nearest face of its object), y = x_ik . n_k > 0, x = |x_ik - y n_k| < dp, q = y/h,
 //   a_i += m_k/(m_i + m_k) Gamma(q) (1 - x/dp) (0.02 c0^2 / y) n_k,
 //   Gamma = 2/3 (q <= 2/3), 2q(1 - 0.75q) (q <= 1), (2 - q)^2/2 (q <= 2), 0 beyond.
 template <int D>

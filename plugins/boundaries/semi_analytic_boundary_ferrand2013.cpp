@@ -26,7 +26,8 @@ namespace {
 // cut by the wall; with Gamma_as the kernel mass behind s and G_as = int_s W dS (closed
 // forms of docs/physics/boundaries.md 5d.1, Wendland C2 only), gamma_a = 1 - sum_s Gamma_as and
 // grad gamma_as = G_as n_s. Unified semi-analytic walls of Ferrand et al. (2013), IJNMF
-// 71:446 (docs/physics/boundaries.md 5d.2), with the particle sums of fluid.continuity and fluid.momentum
+// 71:446 (docs/physics/boundaries.md 5d.2), with the particle sums of fluid.continuity and
+// fluid.momentum
 // ("walls": "exclude"; viscosity with free slip; the wall particles only mark objects):
 //   Du_a/Dt = g + (1/gamma_a) [ (particle sums) + (wall pressure term) + (wall viscosity) ]
 //   Drho_a/Dt = (1/gamma_a) [ (particle sums) - rho_a sum_s (u_a - u_s) . n_s G_as ]
@@ -443,8 +444,8 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
           const double mu = h_ * un * q.delta / (q.delta * q.delta + 0.01 * h_ * h_);
           sum_a += (-alpha_ * c0_ * mu * q.surface) * n;
         }
-        // No slip: -2 nu (u_a - u_s) / delta_as G_as (docs/physics/boundaries.md 5d.2, delta_as >= dp/2),
-        // nu = alpha h c0 / (2 (d + 2)) (Monaghan 2005, Rep. Prog. Phys. 68:1703).
+        // No slip: -2 nu (u_a - u_s) / delta_as G_as (docs/physics/boundaries.md 5d.2, delta_as >=
+        // dp/2), nu = alpha h c0 / (2 (d + 2)) (Monaghan 2005, Rep. Prog. Phys. 68:1703).
         if (no_slip_) sum_a -= (2 * nu_ * q.surface / std::max(q.delta, 0.5 * dp_)) * uas;
       }
       if (consistent_) {

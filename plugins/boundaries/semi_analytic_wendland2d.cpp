@@ -1,4 +1,5 @@
-// Closed forms of docs/physics/boundaries.md 5d.1 (generated and checked in docs/physics/verify/sa2d.py).
+// Closed forms of docs/physics/boundaries.md 5d.1 (generated and checked in
+// docs/physics/verify/sa2d.py).
 #include "semi_analytic_wendland2d.hpp"
 
 #include <algorithm>

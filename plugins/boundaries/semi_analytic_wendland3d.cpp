@@ -1,4 +1,5 @@
-// Edge formula of docs/physics/boundaries.md 5d.1 for polygons (checked in docs/physics/verify/sa3d.py).
+// Edge formula of docs/physics/boundaries.md 5d.1 for polygons (checked in
+// docs/physics/verify/sa3d.py).
 #include "semi_analytic_wendland3d.hpp"
 
 #include <Eigen/Geometry>

@@ -10,7 +10,8 @@ namespace flumen::semi_analytic {
 // Wendland C2 kernel of smoothing length h:
 //   surface = G_as = integral of W over the polygon (1/m), so grad gamma_as = G_as normal;
 //   volume  = Gamma_as = the kernel mass behind the polygon (computed when asked).
-// Both are zero for a particle behind the plane or beyond the support (docs/physics/boundaries.md 5d.1).
+// Both are zero for a particle behind the plane or beyond the support (see
+// docs/physics/boundaries.md 5d.1).
 //   moment  = int (x' - x_foot) W dS over the polygon (dimensionless, in its plane), with
 //             x_foot the foot of the perpendicular from x (computed when asked).
 struct PolygonIntegrals {

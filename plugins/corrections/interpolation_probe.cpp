@@ -112,7 +112,8 @@ void register_interpolation_probe(Registry& registry) {
        "probe",
        "the seed's interpolation test: errors of SPH estimates of f = 1 + 4|x|^2 and its "
        "gradient on the fluid particles, interior and near the edge (summary figures)",
-       "seed slides 39-41; docs/physics/diagnostics.md 9.1; Randles & Libersky (1996); Bonet & Lok (1999)",
+       "seed slides 39-41; docs/physics/diagnostics.md 9.1; Randles & Libersky (1996); Bonet & Lok "
+       "(1999)",
        "plain:     <f>_i = sum_j f_j W_ij V_j,  <grad f>_i = sum_j f_j grad_i W_ij V_j\n"
        "shepard:   <f>_i / sum_j W_ij V_j,  sum_j (f_j - f_i) grad_i W_ij V_j\n"
        "corrected: Shepard value,  L_i sum_j (f_j - f_i) grad_i W_ij V_j\n"

@@ -9,12 +9,12 @@
 
 namespace flumen::corrections {
 
-// A_i = sum_j V_j grad_i W_ij (x) (x_j - x_i) = -sum_j V_j F_ij x_ij x_ij^T (seed slides
-// 40-41; docs/physics/fluid.md 2.10), so that A_i^{-1} sum_j (f_j - f_i) grad_i W_ij V_j is exact for
-// every linear f. Writes L_i = A_i^{-1}, or the identity (the uncorrected gradient) where
-// |det A_i| < min_determinant (an isolated particle, a thin splash: A is 1 in the bulk,
-// about 1/4 at a free edge and 1/20 at a free corner, so 1e-3 separates a near-singular
-// A from a corner); returns how many particles fell back. `include[j]` says which neighbours take
+// A_i = sum_j V_j grad_i W_ij (x) (x_j - x_i) = -sum_j V_j F_ij x_ij x_ij^T
+// (seed slides 40-41; docs/physics/fluid.md 2.10), so that A_i^{-1} sum_j (f_j - f_i) grad_i W_ij
+// V_j is exact for every linear f. Writes L_i = A_i^{-1}, or the identity (the uncorrected
+// gradient) where |det A_i| < min_determinant (an isolated particle, a thin splash: A is 1 in the
+// bulk, about 1/4 at a free edge and 1/20 at a free corner, so 1e-3 separates a near-singular A
+// from a corner); returns how many particles fell back. `include[j]` says which neighbours take
 // part (e.g. fluid only).
 template <int D>
 std::size_t kernel_gradient_correction(std::span<const Vec<D>> x, std::span<const double> volume,

@@ -68,7 +68,8 @@ void register_shepard(Registry& registry) {
       {"correction.shepard_filter",
        "correction",
        "Shepard density filter every N steps (instead of density diffusion)",
-       "seed eq. (37); Colagrossi & Landrini (2003) J. Comput. Phys. 191:448; docs/physics/fluid.md 2.9",
+       "seed eq. (37); Colagrossi & Landrini (2003) J. Comput. Phys. 191:448; "
+       "docs/physics/fluid.md 2.9",
        "every N steps: rho_i <- sum_j m_j W_ij / sum_j V_j W_ij (j over fluid, including i)",
        {integer("interval", 30, "apply the filter every this many steps", 1, 1000000)}});
 }

@@ -41,8 +41,8 @@ class ContinuityEquation final : public Component<D> {
 
  private:
   // With the correction, grad_i W_ij -> L_i grad_i W_ij, so that u_ij . L_i grad_i W_ij =
-  // (L_i^T u_ij) . x_ij F_ij (Bonet & Lok 1999; docs/physics/fluid.md 2.10): the velocity divergence
-  // of a linear field is then exact, at a free surface too.
+  // (L_i^T u_ij) . x_ij F_ij (Bonet & Lok 1999; docs/physics/fluid.md 2.10): the velocity
+  // divergence of a linear field is then exact, at a free surface too.
   template <bool Corrected>
   void run(StepContext<D>& c) const {
     const auto x = c[x_];

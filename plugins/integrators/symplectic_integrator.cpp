@@ -1,4 +1,5 @@
-// Symplectic position-Verlet integrator (DualSPHysics "Symplectic"; docs/physics/integration.md 3.1).
+// Symplectic position-Verlet integrator (DualSPHysics "Symplectic";
+// docs/physics/integration.md 3.1).
 #include <cmath>
 
 #include "flumen/parallel.hpp"
@@ -75,7 +76,8 @@ FLUMEN_PLUGIN(flumen_integrators, registry) {
       {"integrator.symplectic",
        "integrator",
        "symplectic position-Verlet, two rate evaluations per step, second order",
-       "Leimkuhler et al. (1996); DualSPHysics Symplectic (Crespo et al. 2015); docs/physics/integration.md 3.1",
+       "Leimkuhler et al. (1996); DualSPHysics Symplectic (Crespo et al. 2015); "
+       "docs/physics/integration.md 3.1",
        "x^(n+1/2) = x^n + dt/2 u^n,  u^(n+1/2) = u^n + dt/2 F^n,  rho^(n+1/2) = rho^n + dt/2 D^n\n"
        "u^(n+1) = u^n + dt F^(n+1/2),  x^(n+1) = x^n + dt/2 (u^n + u^(n+1))\n"
        "rho^(n+1) = rho^n (2 - eps)/(2 + eps),  eps = -dt D^(n+1/2)/rho^(n+1/2)\n"

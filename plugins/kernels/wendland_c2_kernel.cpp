@@ -8,7 +8,8 @@ namespace flumen::kernels {
 namespace {
 
 // 2D/3D: w(q) = (1 - q/2)^4 (1 + 2q), w'(q) = -5 q (1 - q/2)^3, sigma = 7/(4 pi), 21/(16 pi).
-// 1D:    w(q) = (1 - q/2)^3 (1 + 1.5q), w'(q) = -3 q (1 - q/2)^2, sigma = 5/8 (docs/physics/kernels.md 1.4).
+// 1D:    w(q) = (1 - q/2)^3 (1 + 1.5q), w'(q) = -3 q (1 - q/2)^2, sigma = 5/8
+// (docs/physics/kernels.md 1.4).
 struct WendlandC2Kernel {
   static constexpr double kSupport = 2.0;
   bool one_d = false;

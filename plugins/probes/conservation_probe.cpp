@@ -7,7 +7,8 @@
 namespace flumen {
 namespace {
 
-// Every `interval` seconds of simulated time, over the fluid particles (docs/physics/diagnostics.md 9.4):
+// Every `interval` seconds of simulated time, over the fluid particles
+// (docs/physics/diagnostics.md 9.4):
 //   M = sum m_i,  P = sum m_i u_i,
 //   E = K + V + U,  K = sum m_i |u_i|^2/2,  V = -sum m_i g . x_i,  U = sum m_i e(rho_i),
 // e(rho) = int p/rho^2 drho from rho0 (the elastic energy of the EOS), the largest

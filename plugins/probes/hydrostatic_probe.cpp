@@ -6,7 +6,8 @@
 namespace flumen {
 namespace {
 
-// At the end of the run, over the fluid particles (docs/physics/diagnostics.md 9.3, 5c still-water test):
+// At the end of the run, over the fluid particles (docs/physics/diagnostics.md 9.3, 5c still-water
+// test):
 //   pressure_l2 = sqrt( sum (p_i - p_h(z_i))^2 / sum p_h(z_i)^2 ),
 //   p_h(z) = rho0 |g| (surface - z) + p(rho0),  z the coordinate along -g,
 //   max_speed = max |u_i| / sqrt(|g| (surface - bottom)),

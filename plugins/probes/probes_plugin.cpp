@@ -57,8 +57,8 @@ class FrontProbe final : public Component<D> {
 //   F = sum_{k in object} m_k a_k,
 //   a_k = -sum_{f fluid} m_f (p_k/rho_k^2 + p_f/rho_f^2) grad_k W_kf,
 // the reaction of the pressure term the fluid feels (pairwise antisymmetry; DualSPHysics
-// FtPartsSumAce, docs/physics/coupling.md 7.1), with the neighbour list of the last rate evaluation.
-// Writes probes/<name>.csv with fx, fy (, fz) in N (N per metre of span in 2D).
+// FtPartsSumAce, docs/physics/coupling.md 7.1), with the neighbour list of the last rate
+// evaluation. Writes probes/<name>.csv with fx, fy (, fz) in N (N per metre of span in 2D).
 template <int D>
 class WallForceProbe final : public Component<D> {
  public:
@@ -91,8 +91,8 @@ class WallForceProbe final : public Component<D> {
   }
 
  private:
-  // Force F = sum_k f_k on the object's wall particles k, f_k the reaction of seed eq.
-  // (32), and torque T = sum_k (x_k - c) x f_k about `centre` (default: the centroid of
+  // Force F = sum_k f_k on the object's wall particles k, f_k the reaction of the
+  // seed's eq. (32), and torque T = sum_k (x_k - c) x f_k about `centre` (default: the centroid of
   // the object's wall particles now), written with the centre.
   std::vector<double> loads(StepContext<D>& c) const {
     const auto x = c[x_];

@@ -9,9 +9,9 @@ namespace {
 
 // Du_i/Dt += -sum_j m_j Pi_ij grad_i W_ij with, for u_ij.x_ij < 0,
 // Pi_ij = (-alpha c_ij mu_ij + beta mu_ij^2) / rho_ij, mu_ij = h u_ij.x_ij/(r_ij^2 + 0.01 h^2),
-// c_ij = c0 (as DualSPHysics) and rho_ij = (rho_i + rho_j)/2 (seed eq. 33; docs/physics/fluid.md 2.3).
-// With walls = free_slip, wall neighbours are skipped (no wall friction).
-// Also limits dt <= h / (c0 + h max|u_ij.x_ij|/(r^2 + eta^2)) (Monaghan & Kos 1999).
+// c_ij = c0 (as DualSPHysics) and rho_ij = (rho_i + rho_j)/2 (seed eq. 33;
+// docs/physics/fluid.md 2.3). With walls = free_slip, wall neighbours are skipped (no wall
+// friction). Also limits dt <= h / (c0 + h max|u_ij.x_ij|/(r^2 + eta^2)) (Monaghan & Kos 1999).
 // Reads position, velocity, density, mass; accumulates acceleration; writes viscous_rate.
 template <int D>
 class ArtificialViscosityMonaghan1992 final : public Component<D> {

@@ -47,6 +47,8 @@ for f in files:
         continue
     text = (root / f).read_text(errors="replace")
     for n, line in enumerate(text.splitlines(), 1):
+        if re.search(r"(docs/physics/[a-z_]+\.md,?|seed(?:'s)?|seed(?:'s)? (?:eqs?\.|slides?|section)) ?\"?$", line.rstrip()):
+            bad.append(f"{f}:{n}: a reference split across lines; keep it on one line")
         if "PHYSICS.md" in line:
             bad.append(f"{f}:{n}: cites PHYSICS.md, which is not in the repository")
         for m in ref.finditer(line):

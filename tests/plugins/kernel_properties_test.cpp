@@ -1,4 +1,5 @@
-// Generic kernel harness over every registered kernel (seed eqs. 5-8, 15-16; docs/physics/kernels.md 1.6).
+// Generic kernel harness over every registered kernel (seed eqs. 5-8, 15-16;
+// docs/physics/kernels.md 1.6).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
-// The seed's interpolation test (slides 39-41; docs/physics/diagnostics.md 9.1): f = 1 + 4x^2 + 4y^2 on a
-// particle set with a free edge, lattice perturbed by 0-30 % of dp; plain SPH, Shepard,
+// The seed's interpolation test (slides 39-41; docs/physics/diagnostics.md 9.1): f = 1 + 4x^2 +
+// 4y^2 on a particle set with a free edge, lattice perturbed by 0-30 % of dp; plain SPH, Shepard,
 // and the first-order kernel-gradient correction.
 #include <gtest/gtest.h>
 
@@ -119,10 +119,10 @@ TEST(SeedInterpolationTest, CorrectedGradientIsExactForLinearFieldsAndFixesTheEd
 }
 
 TEST(SeedInterpolationTest, ConvergenceOrdersOfPhysics91) {
-  // Orders between n = 20, 40, 80 (docs/physics/diagnostics.md 9.1; within +-0.3): on the disordered set
-  // (eps = 0.25) Shepard and the corrected gradient are O(dp) interior and in the edge
-  // band, the plain gradient diverges as O(1/dp); on the lattice the plain value is
-  // O(dp^2) in the interior.
+  // Orders between n = 20, 40, 80 (docs/physics/diagnostics.md 9.1; within +-0.3): on the
+  // disordered set (eps = 0.25) Shepard and the corrected gradient are O(dp) interior and in the
+  // edge band, the plain gradient diverges as O(1/dp); on the lattice the plain value is O(dp^2) in
+  // the interior.
   Result r[3], lattice[3];
   const int ns[3] = {20, 40, 80};
   for (int k = 0; k < 3; ++k)

@@ -30,7 +30,8 @@ TEST(SemiAnalytic2D, ParticleOnAWallSeesHalfItsSupport) {
 }
 
 TEST(SemiAnalytic2D, SurfaceIntegralIsTheGradientOfGamma) {
-  // d gamma / d delta = G_as for a flat wall (docs/physics/boundaries.md 5d.1: 0.25359472 at delta = 0.8 h).
+  // d gamma / d delta = G_as for a flat wall (docs/physics/boundaries.md 5d.1: 0.25359472 at delta
+  // = 0.8 h).
   for (double h : {1.0, 0.02}) {
     const double d = 0.8 * h, e = 1e-6 * h;
     const double fd = (segment_volume_integral(d - e, -10 * h, 10 * h, h) -
@@ -65,8 +66,8 @@ TEST(SemiAnalytic3D, TriangleSurfaceIntegralMatchesBruteForce) {
 
 TEST(SemiAnalytic3D, FlatWallOfSmallSquaresGivesTheExactGamma) {
   // gamma of a particle above a flat wall tiled by unit squares (as flumen cuts box faces),
-  // against the exact 1 - int_{z<-d} W dV of docs/physics/boundaries.md 5d.1; also the sum of G over the
-  // squares against the exact plane value 2 pi sigma3 P(d) / h, via d gamma / d d.
+  // against the exact 1 - int_{z<-d} W dV of docs/physics/boundaries.md 5d.1; also the sum of G
+  // over the squares against the exact plane value 2 pi sigma3 P(d) / h, via d gamma / d d.
   for (double d : {0.1, 0.5, 1.2}) {
     const double exact[3] = {0.5745656, 0.8275833, 0.9920538};
     const double h = 1.0, dp = 0.55;
