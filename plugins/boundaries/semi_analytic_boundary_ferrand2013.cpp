@@ -28,7 +28,8 @@ namespace {
 // grad gamma_as = G_as n_s. Unified semi-analytic walls of Ferrand et al. (2013), IJNMF
 // 71:446 (docs/physics/boundaries.md 5d.2), with the particle sums of fluid.continuity and
 // fluid.momentum
-// ("walls": "exclude"; viscosity with free slip; the wall particles only mark objects):
+// (the wall particles, markers of the objects, are declared out of those sums and of the
+// viscosity):
 //   Du_a/Dt = g + (1/gamma_a) [ (particle sums) + (wall pressure term) + (wall viscosity) ]
 //   Drho_a/Dt = (1/gamma_a) [ (particle sums) - rho_a sum_s (u_a - u_s) . n_s G_as ]
 // gamma is evolved along the particle paths between successive rate evaluations

@@ -15,8 +15,7 @@ struct StillWaterCase {
   double max_pressure_l2;      // relative L2 of p against rho g (H - z)
   double max_speed_fraction;   // of sqrt(g H)
   double min_wall_distance;    // in dp, from the inner wall faces
-  bool exclude_walls = false;  // walls outside the SPH sums (repulsive walls)
-  bool surface_walls = false;  // ghost / semi-analytic: one marker layer, walls excluded
+  bool surface_walls = false;  // one marker layer (repulsive Kos, ghost, semi-analytic)
   const char* form = nullptr;  // "form" of the wall component, if not the default
   bool shepard = false;        // the Shepard density filter instead of density diffusion
   bool corrected = false;      // continuity with the kernel-gradient correction
@@ -76,26 +75,24 @@ INSTANTIATE_TEST_SUITE_P(
         StillWaterCase{"still_water2d_polyline.json", "boundary.dummy", 0.02, 0.01, 0.25},
         // Monaghan & Kajtar (2009) repulsive walls are not settled after 2 s
         // (measured L2 11.8 %, max speed 0.28 sqrt(gH)); the bounds state that.
-        StillWaterCase{"still_water2d.json", "boundary.repulsive", 0.15, 0.35, 0.25, true},
+        StillWaterCase{"still_water2d.json", "boundary.repulsive", 0.15, 0.35, 0.25},
         // The Monaghan & Kos (1999) form, one wall layer: measured L2 28.8 %, max speed
         // 0.32 sqrt(gH), gap about 1 dp; the bounds state that.
-        StillWaterCase{"still_water2d.json", "boundary.repulsive", 0.35, 0.40, 0.25, false, true,
-                       "kos1999"},
-        StillWaterCase{"still_water2d.json", "boundary.ghost", 0.02, 0.01, 0.25, false, true},
-        StillWaterCase{"still_water2d.json", "boundary.semi_analytic", 0.02, 0.01, 0.25, false,
-                       true},
+        StillWaterCase{"still_water2d.json", "boundary.repulsive", 0.35, 0.40, 0.25, true, "kos1999"},
+        StillWaterCase{"still_water2d.json", "boundary.ghost", 0.02, 0.01, 0.25, true},
+        StillWaterCase{"still_water2d.json", "boundary.semi_analytic", 0.02, 0.01, 0.25, true},
         // Dummy walls with the Shepard density filter every 30 steps in place of the
         // density diffusion: measured L2 2.68 % (without either 5.6 %, with the Fourtakas
         // diffusion 1.07 %); the bound states that.
-        StillWaterCase{"still_water2d.json", "boundary.dummy", 0.03, 0.01, 0.25, false, false,
-                       nullptr, true},
+        StillWaterCase{"still_water2d.json", "boundary.dummy", 0.03, 0.01, 0.25, false, nullptr,
+                       true},
         // Dummy walls with the corrected kernel gradient in continuity
         // (correction.kernel_gradient): the same bounds as without it. Measured: L2 1.09 %,
         // speed 0.001 sqrt(gH). Corrected in momentum too, the surface is not at rest
         // after 2 s (L2 4.4 %, 0.16 sqrt(gH); momentum alone 1.08 %, 0.018): stated in
         // docs/validation.md, not asserted here.
-        StillWaterCase{"still_water2d.json", "boundary.dummy", 0.02, 0.01, 0.25, false, false,
-                       nullptr, false, true}),
+        StillWaterCase{"still_water2d.json", "boundary.dummy", 0.02, 0.01, 0.25, false, nullptr,
+                       false, true}),
     [](const auto& info) {
       std::string n = info.param.wall_method;
       std::string s = info.param.scene;
