@@ -79,6 +79,15 @@ struct SceneFile {
 };
 
 // A shipped scene with its frames switched off, as JSON to modify.
+// The scenes the project ships: configs/*.json and configs/benchmarks/*.json.
+inline std::vector<std::filesystem::directory_entry> shipped_scene_files() {
+  std::vector<std::filesystem::directory_entry> files;
+  for (const char* dir : {"/configs", "/configs/benchmarks"})
+    for (const auto& e : std::filesystem::directory_iterator(std::string(FLUMEN_SOURCE_DIR) + dir))
+      if (e.path().extension() == ".json") files.push_back(e);
+  return files;
+}
+
 inline nlohmann::json shipped_scene(const std::string& name) {
   auto json = read_json(std::string(FLUMEN_SOURCE_DIR) + "/configs/" + name);
   json["output"]["frame_interval"] = 0;

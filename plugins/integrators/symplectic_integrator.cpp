@@ -4,6 +4,7 @@
 
 #include "flumen/parallel.hpp"
 #include "flumen/registry.hpp"
+#include "integrators.hpp"
 
 namespace flumen {
 namespace {
@@ -68,10 +69,8 @@ class SymplecticIntegrator final : public Component<D> {
 };
 
 }  // namespace
-}  // namespace flumen
 
-FLUMEN_PLUGIN(flumen_integrators, registry) {
-  using namespace flumen;
+void integrators::register_symplectic(Registry& registry) {
   registry.add_component<SymplecticIntegrator>(
       {"integrator.symplectic",
        "integrator",
@@ -86,3 +85,5 @@ FLUMEN_PLUGIN(flumen_integrators, registry) {
         number("fixed_time_step", 0, "s", "use this dt instead of the variable one (0: variable)",
                0, 10)}});
 }
+
+}  // namespace flumen

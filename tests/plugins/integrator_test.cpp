@@ -1,4 +1,4 @@
-// Symplectic integrator: a free particle under gravity follows the exact parabola.
+// Integrators: a free particle under gravity follows the exact parabola with each.
 #include <gtest/gtest.h>
 
 #include "flumen/simulation.hpp"
@@ -7,9 +7,13 @@
 namespace flumen {
 namespace {
 
-TEST(SymplecticIntegrator, FreeFallIsExactForConstantForce) {
+// An integrator and, for velocity Verlet, whether it predicts the end-of-step state.
+using IntegratorCase = std::pair<const char*, bool>;
+class Integrator : public ::testing::TestWithParam<IntegratorCase> {};
+
+TEST_P(Integrator, FreeFallIsExactForConstantForce) {
   // Given one fluid particle with an initial velocity, gravity only, a fixed dt,
-  const nlohmann::json scene_json = nlohmann::json::parse(R"({
+  nlohmann::json scene_json = nlohmann::json::parse(R"({
     "dimension": 2,
     "fluid": {"gravity": [0, -9.81]},
     "discretisation": {"spacing": 0.01},
@@ -22,6 +26,8 @@ TEST(SymplecticIntegrator, FreeFallIsExactForConstantForce) {
     "run": {"end_time": 0.5},
     "output": {"frame_interval": 0}
   })");
+  scene_json["integrator"]["type"] = GetParam().first;
+  if (GetParam().second) scene_json["integrator"]["predict"] = true;
   test::TempDir dir;
   test::write_text(dir.file("free.json"), scene_json.dump());
   const Scene scene = load_scene(dir.file("free.json"));
@@ -42,6 +48,15 @@ TEST(SymplecticIntegrator, FreeFallIsExactForConstantForce) {
   EXPECT_NEAR(s.velocity[0][1], 2.0 - 9.81 * t, 1e-12);
   EXPECT_DOUBLE_EQ(s.density[0], 1000.0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Integrators, Integrator,
+                         ::testing::Values(IntegratorCase{"integrator.symplectic", false},
+                                           IntegratorCase{"integrator.velocity_verlet", false},
+                                           IntegratorCase{"integrator.velocity_verlet", true}),
+                         [](const auto& info) {
+                           return std::string(info.param.first).substr(11) +
+                                  (info.param.second ? "_predicted" : "");
+                         });
 
 }  // namespace
 }  // namespace flumen

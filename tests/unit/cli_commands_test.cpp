@@ -206,11 +206,10 @@ namespace flumen {
 namespace {
 
 TEST(CliCommands, EveryShippedSceneRunsAsSmokeTest) {
-  // Every scene in configs/ validates and runs a few steps without a guard failure.
+  // Every scene in configs/ (and configs/benchmarks/) validates and runs a few steps without a
+  // guard failure.
   std::size_t scenes = 0;
-  for (const auto& e :
-       std::filesystem::directory_iterator(std::string(FLUMEN_SOURCE_DIR) + "/configs")) {
-    if (e.path().extension() != ".json") continue;
+  for (const auto& e : test::shipped_scene_files()) {
     test::TempDir out;
     const auto r =
         test::run_flumen("run " + e.path().string() + " --out " + out.path().string() +
@@ -379,18 +378,19 @@ TEST(CliCommands, PlanOfEveryShippedSceneListsExactlyItsComponents) {
   // names (kernel, EOS, integrator, components and probes not disabled), and the libraries
   // loaded exactly theirs.
   std::size_t scenes = 0;
-  for (const auto& e :
-       std::filesystem::directory_iterator(std::string(FLUMEN_SOURCE_DIR) + "/configs")) {
-    if (e.path().extension() != ".json") continue;
+  for (const auto& e : test::shipped_scene_files()) {
     const auto scene = test::read_json(e.path().string());
     std::multiset<std::string> named = {scene["kernel"]["type"], scene["eos"]["type"],
                                         scene["integrator"]["type"]};
     for (const char* list : {"components", "probes"})
       if (scene.contains(list))
         for (const auto& c : scene[list])
-          if (c.value("enabled", true))  // an instance with a name is labelled type[name]
-            named.insert(c["type"].get<std::string>() +
-                         (c.contains("name") ? "[" + c["name"].get<std::string>() + "]" : ""));
+          if (c.value("enabled", true)) {  // an instance with a name is labelled type[name]
+            std::string label = c["type"].get<std::string>();
+            if (c.contains("name"))
+              label.append("[").append(c["name"].get<std::string>()).append("]");
+            named.insert(label);
+          }
     const auto r = run_flumen("plan " + e.path().string());
     ASSERT_EQ(r.exit_code, 0) << e.path() << "\n" << r.output;
     const auto components = plan_section(r.output, "components:");
