@@ -15,9 +15,9 @@ namespace {
 // d > 0 the variant of Valizadeh & Monaghan 2015; r - d clipped at 0.01 dp), with
 // Phi(r) = 1.8 (1 - q/2)^4 (1 + 2q), q = r/h (GPUSPH MKForce; docs/physics/boundaries.md 5a
 // (Monaghan & Kajtar)), beta = dp / (wall particle spacing) = 1 for the lattice walls, and K = g
-// H_max by default (GPUSPH MK_K). The walls take no part in the SPH sums (the component declares it:
-// SetupContext::declare_walls). Wall state is set to p = 0, rho = rho0. Wall normals turn
-// with their object's rigid motion (boundaries::WallObjectMotion). "form": "kos1999" is instead the
+// H_max by default (GPUSPH MK_K). The walls take no part in the SPH sums (the component declares
+// it: SetupContext::declare_walls). Wall state is set to p = 0, rho = rho0. Wall normals turn with
+// their object's rigid motion (boundaries::WallObjectMotion). "form": "kos1999" is instead the
 // normal force of Monaghan & Kos (1999) with a tangential factor (pysph MonaghanBoundaryForce;
 // docs/physics/boundaries.md 5a (Monaghan & Kos)): with n_k the wall normal of wall particle k (of
 // the nearest face of its object), y = x_ik . n_k > 0, x = |x_ik - y n_k| < dp, q = y/h,

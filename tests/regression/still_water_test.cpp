@@ -78,7 +78,8 @@ INSTANTIATE_TEST_SUITE_P(
         StillWaterCase{"still_water2d.json", "boundary.repulsive", 0.15, 0.35, 0.25},
         // The Monaghan & Kos (1999) form, one wall layer: measured L2 28.8 %, max speed
         // 0.32 sqrt(gH), gap about 1 dp; the bounds state that.
-        StillWaterCase{"still_water2d.json", "boundary.repulsive", 0.35, 0.40, 0.25, true, "kos1999"},
+        StillWaterCase{"still_water2d.json", "boundary.repulsive", 0.35, 0.40, 0.25, true,
+                       "kos1999"},
         StillWaterCase{"still_water2d.json", "boundary.ghost", 0.02, 0.01, 0.25, true},
         StillWaterCase{"still_water2d.json", "boundary.semi_analytic", 0.02, 0.01, 0.25, true},
         // Dummy walls with the Shepard density filter every 30 steps in place of the
