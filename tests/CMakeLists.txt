@@ -10,7 +10,7 @@ set(FLUMEN_TEST_DEFINITIONS
 
 include(GoogleTest)
 function(flumen_test name label)
-  add_executable(${name} ${ARGN})
+  add_executable(${name} ${ARGN} ${CMAKE_CURRENT_SOURCE_DIR}/test_threads.cpp)
   target_link_libraries(${name} PRIVATE flumen::core GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ${FLUMEN_TEST_DEFINITIONS})
   target_compile_options(${name} PRIVATE ${FLUMEN_WARNINGS})
@@ -19,7 +19,8 @@ function(flumen_test name label)
                    flumen_boundaries flumen_integrators flumen_probes flumen_diffusion flumen_motions
                    flumen_initial flumen_corrections)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS ${label} TIMEOUT 1500 ENVIRONMENT "FLUMEN_PLUGIN_PATH=;GTEST_COLOR=no")
+    PROPERTIES LABELS ${label} TIMEOUT 1500
+    ENVIRONMENT "FLUMEN_PLUGIN_PATH=;GTEST_COLOR=no;FLUMEN_TEST_THREADS=1")
 endfunction()
 
 # Plugins used only by tests: a wrong ABI number, and a manifest whose library is missing.
@@ -69,7 +70,9 @@ add_test(NAME example_plugin_out_of_tree
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/example_plugin
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/example_plugin_test.cmake)
-set_tests_properties(example_plugin_out_of_tree PROPERTIES LABELS install TIMEOUT 900)
+# Both tests below drive the build tree (install, build a target): never at the same time.
+set_tests_properties(example_plugin_out_of_tree PROPERTIES LABELS install TIMEOUT 900
+                     RESOURCE_LOCK build_tree)
 
 # The SDK refuses at compile time a stage that writes through a read handle, reaches the
 # particle store without a declaration, or declares a write of the kind column.
@@ -80,7 +83,8 @@ endforeach()
 add_test(NAME sdk_access_is_checked_at_compile_time
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/compile_checks.cmake)
-set_tests_properties(sdk_access_is_checked_at_compile_time PROPERTIES LABELS unit TIMEOUT 600)
+set_tests_properties(sdk_access_is_checked_at_compile_time PROPERTIES LABELS unit TIMEOUT 600
+                     RESOURCE_LOCK build_tree)
 
 # Every reference of a comment or manifest to docs/physics resolves to a section there.
 find_package(Python3 COMPONENTS Interpreter)
