@@ -211,9 +211,9 @@ int cmd_bench(const Options& o) {
   std::printf("  particles (fluid + wall)     %zu (%zu fluid)\n", s.particles, s.fluid_particles);
   std::printf(
       "  steps                        %ld (one step = one integrator step; the neighbour list\n"
-      "                               was rebuilt %ld times, refreshed at other rate "
-      "evaluations)\n",
-      s.steps, s.neighbour_list_builds);
+      "                               was rebuilt %ld times, refreshed or kept at the other\n"
+      "                               of %ld rate evaluations)\n",
+      s.steps, s.neighbour_list_builds, s.rate_evaluations);
   std::printf("  simulated time               %.6g s\n", s.end_time);
   std::printf("  wall time                    %.3f s\n", s.wall_seconds);
   std::printf("  neighbours per particle      %.1f (list pairs, including the skin)\n",

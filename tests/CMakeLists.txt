@@ -61,7 +61,8 @@ target_include_directories(unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 flumen_test(regression_tests regression regression/dambreak2d_test.cpp regression/still_water_test.cpp regression/piston_test.cpp
   regression/dambreak_buchner_test.cpp regression/still_water3d_test.cpp regression/viscous_flow_test.cpp
   regression/momentum_conservation_test.cpp regression/taylor_green_test.cpp
-  regression/gradient_correction_test.cpp regression/moving_objects_test.cpp)
+  regression/gradient_correction_test.cpp regression/moving_objects_test.cpp
+  regression/fused_fluid_pass_test.cpp)
 flumen_test(stability_tests stability stability/stability_test.cpp)
 
 # Out-of-tree plugin: install the core to a temporary prefix, build examples/ against it.

@@ -54,6 +54,9 @@ void write_summary_json(const std::string& path, const RunSummary& s, const RunD
                     {"wall", s.particles - s.fluid_particles}};
   j["steps"] = s.steps;
   j["neighbour_list_builds"] = s.neighbour_list_builds;
+  j["rate_evaluations"] = s.rate_evaluations;
+  j["time_step_decided_by"] = json::object();
+  for (const auto& [name, count] : s.time_step_decisions) j["time_step_decided_by"][name] = count;
   j["neighbours_per_particle"] = s.neighbours_per_particle;
   j["end_time"] = s.end_time;
   j["wall_time_s"] = s.wall_seconds;

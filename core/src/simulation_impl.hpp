@@ -56,7 +56,8 @@ class SimulationImpl final : public Simulation {
   // After the first step: its dt and the number of steps it suggests.
   void report_first_step() const;
   void run_phase(Phase phase, double time);
-  void evaluate_rates(double time);
+  void evaluate_rates(double time, bool frozen = false);
+  void freeze_pair_geometry();
   // Brings positions along periodic axes back into [min, max).
   void wrap_periodic();
   double time_step_limit();
@@ -88,6 +89,8 @@ class SimulationImpl final : public Simulation {
     TimeStepLimit<D> limit;
   };
   std::vector<LimitEntry> limits_;
+  // Per criterion (acoustic, speed, force, then limits_): how often it was the smallest.
+  std::vector<long> limit_decisions_;
   IntegratorFunction<D> integrator_;
   std::string integrator_name_, integrator_path_;
   // Set once an exception from plugin code has been given its place (stage, step), so
@@ -119,9 +122,10 @@ class SimulationImpl final : public Simulation {
   long step_ = 0;
   // Verlet list: positions at the last build, skin (m), and whether indices changed.
   std::vector<Vec<D>> reference_positions_;
+  std::vector<Vec<D>> refresh_positions_;  // at the last kernel-value renewal
   double skin_ = 0;
   bool list_stale_ = true;
-  long list_builds_ = 0;
+  long list_builds_ = 0, evaluations_ = 0;
   bool list_outdated() const;
 };
 

@@ -136,12 +136,21 @@ void SimulationImpl<D>::wrap_periodic() {
 }
 
 template <int D>
-void SimulationImpl<D>::evaluate_rates(double time) {
+void SimulationImpl<D>::evaluate_rates(double time, bool frozen) {
+  ++evaluations_;
   run_phase(Phase::boundary_motion, time);
   const auto t0 = Clock::now();
-  wrap_periodic();
+  // Dual time stepping's acoustic sub-step keeps pairs and kernel values, and so also
+  // the periodic images of the pairs: particles are wrapped after the step.
+  const bool keep = frozen && !list_stale_;
+  if (!keep) {
+    wrap_periodic();
+    neighbours_.frozen.clear();  // before the renewal, which takes x_ij from x
+  }
   const auto x = particles_.position();
-  if (list_outdated()) {
+  if (keep) {
+    if (neighbours_.frozen.empty()) freeze_pair_geometry();
+  } else if (list_outdated()) {
     cells_.build(x);
     cells_.find_neighbours(x, constants_.support_radius + skin_, *kernel_,
                            constants_.smoothing_length, neighbours_, particles_.kind());
@@ -151,10 +160,27 @@ void SimulationImpl<D>::evaluate_rates(double time) {
   } else {
     CellLinkedList<D>::refresh_pairs(x, *kernel_, constants_.smoothing_length, neighbours_);
   }
+  if (!keep) refresh_positions_.assign(x.begin(), x.end());
   neighbour_seconds_ += seconds_since(t0);
   run_phase(Phase::state, time);
   run_phase(Phase::rates, time);
   run_phase(Phase::coupling, time);
+}
+
+template <int D>
+void SimulationImpl<D>::freeze_pair_geometry() {
+  // x_ij as it was when w and f were computed (the positions of the last renewal).
+  auto& nl = neighbours_;
+  nl.frozen.resize(nl.pair_count() * D);
+  const std::span<const Vec<D>> x0(refresh_positions_.data(), refresh_positions_.size());
+  for_each_particle(x0.size(), [&](std::size_t i) {
+    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
+      Vec<D> d = x0[i] - x0[nl.j[k]];
+      if (!nl.image.empty() && nl.image[k] != NeighbourList::kSameImage)
+        for (int a = 0; a < D; ++a) d[a] += nl.shift[nl.image[k]][a];
+      for (int a = 0; a < D; ++a) nl.frozen[D * k + a] = d[a];
+    }
+  });
 }
 
 template <int D>
@@ -169,16 +195,22 @@ double SimulationImpl<D>::time_step_limit() {
       a.size(), 0.0, [&](std::size_t i) { return kind[i] == kFluid ? a[i].norm() : 0.0; });
   const double vmax = reduce_max(
       u.size(), 0.0, [&](std::size_t i) { return kind[i] == kFluid ? u[i].norm() : 0.0; });
-  double dt = h / std::max(eos_->reference_sound_speed(), 10 * vmax);
-  if (amax > 0) dt = std::min(dt, std::sqrt(h / amax));
-  for (const auto& l : limits_) {
+  const double c0 = eos_->reference_sound_speed();
+  double dt = h / std::max(c0, 10 * vmax);
+  std::size_t decided = c0 >= 10 * vmax ? 0 : 1;
+  if (amax > 0 && std::sqrt(h / amax) < dt) dt = std::sqrt(h / amax), decided = 2;
+  for (std::size_t k = 0; k < limits_.size(); ++k) {
+    const auto& l = limits_[k];
     try {
-      dt = std::min(dt, l.limit(particles_));
+      const double limit = l.limit(particles_);
+      if (limit < dt) dt = limit, decided = 3 + k;
     } catch (...) {
       error_placed_ = true;
       rethrow_run_error(scene_.file, l.path, when() + ", time-step limit " + l.name);
     }
   }
+  limit_decisions_.resize(3 + limits_.size());
+  ++limit_decisions_[decided];
   return dt;
 }
 
@@ -221,8 +253,9 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
     output_seconds += seconds_since(t0);
   };
 
-  IntegratorContext<D> ictx{particles_, constants_, 0.0, 0, {}, {}};
+  IntegratorContext<D> ictx{particles_, constants_, 0.0, 0, {}, {}, {}};
   ictx.evaluate_rates = [this](double t) { evaluate_rates(t); };
+  ictx.evaluate_rates_frozen = [this](double t) { evaluate_rates(t, true); };
   ictx.time_step = [this]() { return time_step_limit(); };
 
   s.min_dt = INFINITY;
@@ -258,7 +291,8 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
     // Stage times count the time loop only, not the initial evaluation.
     for (auto& st : stages_) st.seconds = 0;
     neighbour_seconds_ = output_seconds = 0;  // frame 0 is written before the timed loop
-    list_builds_ = 0;
+    list_builds_ = evaluations_ = 0;
+    limit_decisions_.assign(limit_decisions_.size(), 0);
     wall0 = last_progress = Clock::now();
     while (time_ < end_time_ * (1 - 1e-12) && (max_steps == 0 || step_ < max_steps)) {
       if (step_ % reorder_interval_ == 0 && list_outdated()) {
@@ -319,6 +353,14 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   s.energy_end = total_energy();
   s.state_hash = state_hash();
   s.neighbour_list_builds = list_builds_;
+  s.rate_evaluations = evaluations_;
+  for (std::size_t k = 0; k < limit_decisions_.size(); ++k) {
+    const std::string name = k == 0   ? "acoustic h/c0"
+                             : k == 1 ? "speed h/(10 |u|max)"
+                             : k == 2 ? "force sqrt(h/|a|max)"
+                                      : limits_[k - 3].name + " (" + limits_[k - 3].path + ")";
+    s.time_step_decisions.emplace_back(name, limit_decisions_[k]);
+  }
   s.stage_times.push_back({"neighbours (core)", neighbour_seconds_});
   double in_stages = neighbour_seconds_;
   for (const auto& st : stages_) {
@@ -377,7 +419,8 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   template std::string SimulationImpl<D>::when() const;                          \
   template bool SimulationImpl<D>::list_outdated() const;                        \
   template void SimulationImpl<D>::wrap_periodic();                              \
-  template void SimulationImpl<D>::evaluate_rates(double);                       \
+  template void SimulationImpl<D>::evaluate_rates(double, bool);                 \
+  template void SimulationImpl<D>::freeze_pair_geometry();                       \
   template double SimulationImpl<D>::time_step_limit();                          \
   template RunSummary SimulationImpl<D>::run(const RunOptions&);
 FLUMEN_TIME_LOOP(2)

@@ -1,4 +1,4 @@
-// Registration of the WCSPH fluid equations (continuity, momentum).
+// Registration of the WCSPH fluid equations (continuity, momentum, the fused pass).
 #pragma once
 
 #include "flumen/registry.hpp"
@@ -7,5 +7,6 @@ namespace flumen::fluid {
 
 void register_continuity(Registry& registry);
 void register_momentum(Registry& registry);
+void register_weakly_compressible(Registry& registry);
 
 }  // namespace flumen::fluid

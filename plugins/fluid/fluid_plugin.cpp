@@ -4,4 +4,5 @@
 FLUMEN_PLUGIN(flumen_fluid, registry) {
   flumen::fluid::register_continuity(registry);
   flumen::fluid::register_momentum(registry);
+  flumen::fluid::register_weakly_compressible(registry);
 }

@@ -21,6 +21,8 @@ class VelocityVerletIntegrator final : public Component<D> {
   explicit VelocityVerletIntegrator(const Parameters& p)
       : cfl_(p.number("cfl")),
         fixed_dt_(p.number("fixed_time_step")),
+        advection_cfl_(p.number("advection_cfl")),
+        max_substeps_(static_cast<int>(p.integer("max_substeps"))),
         predict_(p.boolean("predict")) {}
   void setup(SetupContext<D>& s) override {
     auto& P = s.particles();
@@ -31,9 +33,37 @@ class VelocityVerletIntegrator final : public Component<D> {
 
  private:
   double advance(IntegratorContext<D>& c) {
-    auto& P = c.particles;
     if (first_) c.evaluate_rates(c.time), first_ = false;
-    const double dt = fixed_dt_ > 0 ? fixed_dt_ : cfl_ * c.time_step();
+    if (advection_cfl_ <= 0) return sub_step(c, c.time, time_step(c), false);
+    // Dual time stepping (Zhang, Rezavand & Hu 2020, J. Comput. Phys. 404:109135, as in
+    // SPHinXsys): one advection step Dt = CFL_adv h / |u|max, whose
+    // first sub-step renews the neighbour list and kernel values and whose further
+    // acoustic sub-steps keep them. Over Dt no particle moves more than about CFL_adv h.
+    const double Dt = advection_step(c);
+    double tau = 0;
+    while (tau < Dt * (1 - 1e-12)) {
+      const double dt = std::min(time_step(c), Dt - tau);
+      tau += sub_step(c, c.time + tau, dt, tau > 0);
+    }
+    return tau;
+  }
+  double time_step(IntegratorContext<D>& c) const {
+    return fixed_dt_ > 0 ? fixed_dt_ : cfl_ * c.time_step();
+  }
+  double advection_step(IntegratorContext<D>& c) const {
+    const auto& P = c.particles;
+    const auto u = P.velocity();
+    const auto kind = P.kind();
+    const double h = c.constants.smoothing_length;
+    const double v2 = reduce_max(
+        P.size(), 0.0, [&](std::size_t i) { return kind[i] == kFluid ? u[i].squaredNorm() : 0.0; });
+    const double dt_ac = time_step(c);
+    // At rest, and while the fluid starts to move, max_substeps acoustic steps bound it.
+    if (v2 <= 0) return max_substeps_ * dt_ac;
+    return std::min(advection_cfl_ * h / std::sqrt(v2), max_substeps_ * dt_ac);
+  }
+  double sub_step(IntegratorContext<D>& c, double time, double dt, bool frozen) {
+    auto& P = c.particles;
     const double half = 0.5 * dt;
     auto x = P.position();
     auto u = P.velocity();
@@ -54,14 +84,18 @@ class VelocityVerletIntegrator final : public Component<D> {
       x[i] += dt * uh[i];
       u[i] = uh[i] + ahead * a[i];
     });
-    c.evaluate_rates(c.time + dt);
+    if (frozen)
+      c.evaluate_rates_frozen(time + dt);
+    else
+      c.evaluate_rates(time + dt);
     for_each_particle(P.size(), [&](std::size_t i) {
       rho[i] = rh[i] + half * drho[i];
       if (kind[i] == kFluid) u[i] = uh[i] + half * a[i];
     });
     return dt;
   }
-  double cfl_, fixed_dt_;
+  double cfl_, fixed_dt_, advection_cfl_;
+  int max_substeps_;
   bool predict_;
   bool first_ = true;
   VectorField u_half_;
@@ -81,13 +115,24 @@ void integrators::register_velocity_verlet(Registry& registry) {
        "u^(n+1/2)\n"
        "F^(n+1), D^(n+1) at (x^(n+1), u^(n+1/2), rho^(n+1/2)):  u^(n+1) = u^(n+1/2) + dt/2 "
        "F^(n+1),  rho^(n+1) = rho^(n+1/2) + dt/2 D^(n+1)\n"
-       "dt = CFL min(limits), as integrator.symplectic",
+       "dt = CFL min(limits), as integrator.symplectic\n"
+       "advection_cfl > 0: Dt = CFL_adv h / |u|max (at most max_substeps dt), "
+       "the neighbour list and kernel values renewed at its first sub-step only (Zhang, "
+       "Rezavand & Hu 2020)",
        {number("cfl", 0.2, "-", "Courant number applied to the time-step limits", 0.01, 1.0),
         number("fixed_time_step", 0, "s", "use this dt instead of the variable one (0: variable)",
                0, 10),
         boolean("predict", false,
                 "evaluate the rates at the velocity and density predicted for the step's end "
-                "(a second half kick with the old rates) instead of the half-step ones")}});
+                "(a second half kick with the old rates) instead of the half-step ones"),
+        number("advection_cfl", 0, "-",
+               "dual time stepping: advection step CFL_adv h / max(|u|max, sqrt(h |a|max)), "
+               "the neighbour list and kernel values renewed once per advection step and kept "
+               "over its acoustic sub-steps (0: off; SPHinXsys uses 0.25)",
+               0, 1.0),
+        integer("max_substeps", 20,
+                "dual time stepping: at most this many acoustic sub-steps per advection step", 1,
+                1000)}});
 }
 
 }  // namespace flumen

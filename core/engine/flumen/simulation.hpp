@@ -52,6 +52,10 @@ struct RunSummary {
   std::size_t particles = 0, fluid_particles = 0;
   double neighbours_per_particle = 0;  // pairs in the list (with skin) per particle
   long neighbour_list_builds = 0;
+  long rate_evaluations = 0;
+  // How many time-step queries each criterion decided (the smallest limit): what sets dt.
+  std::vector<std::pair<std::string, long>>
+      time_step_decisions;  // of the time loop; dual time stepping: the acoustic sub-steps
   std::vector<StageTime> stage_times;
   std::vector<StageTime> phase_times;  // the stage times summed per phase, and the core's parts
   struct Figure {

@@ -243,7 +243,11 @@ struct IntegratorContext {
   double time = 0;
   long step = 0;
   std::function<void(double time)> evaluate_rates;  // runs boundary_motion .. coupling
-  std::function<double()> time_step;                // after evaluate_rates: the allowed dt
+  // The same with the neighbour pairs and kernel values of the last evaluation kept
+  // (x_ij is taken anew): the acoustic sub-steps of dual time stepping (Zhang, Rezavand &
+  // Hu 2020). The integrator bounds how far particles move while the values are frozen.
+  std::function<void(double time)> evaluate_rates_frozen;
+  std::function<double()> time_step;  // after evaluate_rates: the allowed dt
 };
 
 template <int D>

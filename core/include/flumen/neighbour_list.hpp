@@ -6,6 +6,8 @@
 #include <span>
 #include <vector>
 
+#include <Eigen/Core>
+
 namespace flumen {
 
 // Compressed rows: the neighbours j of particle i are j[offset[i] .. offset[i+1]),
@@ -20,6 +22,7 @@ struct NeighbourList {
   std::vector<double> f;
   std::vector<std::uint8_t> image;  // per pair; empty when no axis is periodic
   std::array<std::array<double, 3>, 27> shift{};
+  std::vector<double> frozen;  // pair_count() * D while the geometry is kept, else empty
 
   std::size_t begin(std::size_t i) const { return offset[i]; }
   std::size_t end(std::size_t i) const { return offset[i + 1]; }
@@ -28,6 +31,8 @@ struct NeighbourList {
   // x_ij of pair k of particle i, for positions x (Vec<D>).
   template <class V>
   V displacement(std::span<const V> x, std::size_t i, std::size_t k) const {
+    constexpr int n = V::RowsAtCompileTime;
+    if (!frozen.empty()) return V(Eigen::Map<const V>(frozen.data() + n * k));
     V d = x[i] - x[j[k]];
     if (!image.empty() && image[k] != kSameImage)
       for (int a = 0; a < static_cast<int>(d.size()); ++a) d[a] += shift[image[k]][a];

@@ -1,0 +1,188 @@
+// The weakly compressible fluid in one pass over the neighbours: continuity, pressure
+// gradient, artificial viscosity and density diffusion (docs/physics/fluid.md 2.11).
+#include <cmath>
+#include <vector>
+
+#include "fluid_components.hpp"
+#include "flumen/parallel.hpp"
+
+namespace flumen::fluid {
+namespace {
+
+// The terms of fluid.continuity, fluid.momentum, viscosity.artificial and
+// diffusion.density with the same options, summed in one loop, so that each pair is
+// loaded once and shares r_ij^2 + 0.01 h^2, V_j = m_j/rho_j and p_j/rho_j^2:
+//   D rho_i/Dt = sum_j m_j u_ij . grad_i W_ij                                 (seed eq. 31)
+//              + 2 delta h c0 sum_j psi_ij (x_ji . grad_i W_ij)/(r_ij^2 + eta^2) V_j
+//   Du_i/Dt    = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij  (seed eqs. 32-33)
+// The walls enter as in the separate components (the boundary component's decision).
+// alpha = beta = 0 leaves out the viscosity and delta = 0 the diffusion: the loop is then
+// compiled without them (four instances per dimension).
+template <int D>
+class WeaklyCompressibleFluid final : public Component<D> {
+ public:
+  explicit WeaklyCompressibleFluid(const Parameters& p)
+      : volume_continuity_(p.string("continuity_form") == "volume"),
+        density_product_(p.string("momentum_form") == "density_product"),
+        hydrostatic_(p.string("diffusion_form") == "fourtakas"),
+        alpha_(p.number("alpha")),
+        beta_(p.number("beta")),
+        delta_(p.number("delta")) {}
+  void setup(SetupContext<D>& s) override {
+    const auto& k = s.constants();
+    h_ = k.smoothing_length;
+    c0_ = s.eos().reference_sound_speed();
+    hydro_ = hydrostatic_ ? -k.density * k.gravity[D - 1] / (c0_ * c0_) : 0.0;
+    exclude_walls_ = !s.walls().particles_in_sums;
+    viscous_walls_ = s.walls().viscous_wall_particles;
+    viscosity_ = alpha_ > 0 || beta_ > 0;
+    auto st = s.add_stage({.name = "weakly_compressible_fluid", .phase = Phase::rates});
+    x_ = st.reads(field::position);
+    u_ = st.reads(field::velocity);
+    p_ = st.reads(field::pressure);
+    rho_ = st.reads(field::density);
+    m_ = st.reads(field::mass);
+    kind_ = st.reads(field::kind);
+    a_ = st.accumulates(field::acceleration);
+    drho_ = st.accumulates(field::density_rate);
+    if (viscosity_) {
+      rate_ = s.particles().add_scalar(s.instance_field("viscous_rate"), s.component_name());
+      rate_out_ = st.writes(rate_);
+      // dt <= h / (c0 + h max|u_ij.x_ij|/(r^2 + eta^2)) (Monaghan & Kos 1999), as
+      // viscosity.artificial.
+      s.add_time_step_limit("viscous-acoustic", [this](const ParticleStore<D>& P) {
+        const auto r = P.scalar(rate_);
+        const double mu = reduce_max(r.size(), 0.0, [&](std::size_t i) { return r[i]; });
+        return h_ / (c0_ + h_ * mu);
+      });
+    }
+    const bool diffusion = delta_ > 0;
+    st.run([this, diffusion](StepContext<D>& c) {
+      if (viscosity_ && diffusion)
+        run<true, true>(c);
+      else if (viscosity_)
+        run<true, false>(c);
+      else if (diffusion)
+        run<false, true>(c);
+      else
+        run<false, false>(c);
+    });
+  }
+
+ private:
+  template <bool Viscosity, bool Diffusion>
+  void run(StepContext<D>& c) {
+    const auto x = c[x_];
+    const auto u = c[u_];
+    const auto p = c[p_];
+    const auto m = c[m_];
+    const auto rho = c[rho_];
+    const auto kind = c[kind_];
+    const auto a = c[a_];
+    const auto drho = c[drho_];
+    const auto& nl = c.neighbours;
+    const std::size_t n = c.size();
+    // Per particle once: p/rho^2 and V = m/rho (capacity kept between evaluations).
+    p_over_rho2_.resize(n);
+    volume_.resize(n);
+    for_each_particle(n, [&](std::size_t i) {
+      p_over_rho2_[i] = p[i] / (rho[i] * rho[i]);
+      volume_[i] = m[i] / rho[i];
+    });
+    const double eta2 = 0.01 * h_ * h_;
+    const double diffusion_coef = 2 * delta_ * h_ * c0_;
+    const double alpha_c0 = alpha_ * c0_;
+    std::span<double> rate;
+    if constexpr (Viscosity) rate = c[rate_out_];
+    for_each_particle(n, [&](std::size_t i) {
+      if constexpr (Viscosity) rate[i] = 0;
+      if (kind[i] != kFluid) return;
+      const Vec<D> ui = u[i];
+      const double pi = p[i], rhoi = rho[i], pi_term = p_over_rho2_[i];
+      Vec<D> force = Vec<D>::Zero();  // sum_j m_j (pressure bracket + Pi_ij) F_ij x_ij
+      double divergence = 0;          // sum_j (m_j or V_j) u_ij . x_ij F_ij
+      double diffusion = 0;           // sum_j psi_ij (-F_ij r^2)/(r^2 + eta^2) V_j
+      double max_rate = 0;
+      for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
+        const std::uint32_t j = nl.j[k];
+        const bool wall = kind[j] != kFluid;
+        const Vec<D> xij = nl.displacement(x, i, k);
+        const double f = nl.f[k];
+        const double mj = m[j];
+        const double ux = (ui - u[j]).dot(xij);
+        double coef = 0;  // of m_j F_ij x_ij in the acceleration
+        if (!(exclude_walls_ && wall)) {
+          divergence += (volume_continuity_ ? volume_[j] : mj) * ux * f;
+          coef = density_product_ ? (pi + p[j]) / (rhoi * rho[j]) : pi_term + p_over_rho2_[j];
+        }
+        if constexpr (Viscosity || Diffusion) {
+          const double r2 = xij.squaredNorm();
+          const double inv = 1.0 / (r2 + eta2);
+          if constexpr (Viscosity) {
+            if (viscous_walls_ || !wall) {
+              const double s = ux * inv;
+              max_rate = std::max(max_rate, std::abs(s));
+              if (ux < 0) {
+                const double mu = h_ * s;
+                coef += (-alpha_c0 * mu + beta_ * mu * mu) / (0.5 * (rhoi + rho[j]));
+              }
+            }
+          }
+          if constexpr (Diffusion)
+            if (!wall)
+              diffusion += (rho[j] - rhoi - hydro_ * xij[D - 1]) * (-f * r2) * inv * volume_[j];
+        }
+        force += (mj * coef * f) * xij;
+      }
+      a[i] -= force;
+      double rate_i = volume_continuity_ ? rhoi * divergence : divergence;
+      if constexpr (Diffusion) rate_i += diffusion_coef * diffusion;
+      drho[i] += rate_i;
+      if constexpr (Viscosity) rate[i] = max_rate;
+    });
+  }
+  bool volume_continuity_, density_product_, hydrostatic_;
+  double alpha_, beta_, delta_;
+  bool exclude_walls_ = false, viscous_walls_ = true, viscosity_ = false;
+  double h_ = 0, c0_ = 0, hydro_ = 0;
+  std::vector<double> p_over_rho2_, volume_;
+  ScalarField rate_;
+  Reading<VectorField> x_, u_;
+  Reading<ScalarField> p_, rho_, m_;
+  Reading<KindColumn> kind_;
+  Writing<VectorField> a_;
+  Writing<ScalarField> drho_, rate_out_;
+};
+
+}  // namespace
+
+void register_weakly_compressible(Registry& registry) {
+  registry.add_component<WeaklyCompressibleFluid>(
+      {"fluid.wcsph",
+       "fluid",
+       "continuity, pressure gradient, artificial viscosity and density diffusion in one "
+       "neighbour pass",
+       "seed eqs. (31)-(33); Monaghan (1992); Molteni & Colagrossi (2009); Fourtakas et al. "
+       "(2019); docs/physics/fluid.md 2.11",
+       "D rho_i/Dt = sum_j m_j u_ij . grad_i W_ij (volume: rho_i sum_j V_j u_ij . grad_i W_ij)\n"
+       "  + 2 delta h c0 sum_j psi_ij (x_ji . grad_i W_ij)/(r_ij^2 + 0.01 h^2) V_j  (fluid j)\n"
+       "Du_i/Dt = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij + g\n"
+       "Pi_ij = (-alpha c0 mu_ij + beta mu_ij^2)/rho_ij for u_ij . x_ij < 0, "
+       "mu_ij = h u_ij . x_ij/(r_ij^2 + 0.01 h^2)\n"
+       "the same rates as fluid.continuity + fluid.momentum + viscosity.artificial + "
+       "diffusion.density with the same options, to round-off",
+       {choice("continuity_form", "mass", {"mass", "volume"},
+               "mass: sum m_j u_ij.gradW; volume: rho_i sum (m_j/rho_j) u_ij.gradW"),
+        choice("momentum_form", "density_squared", {"density_squared", "density_product"},
+               "density_squared: p_i/rho_i^2 + p_j/rho_j^2; density_product: (p_i + p_j)/(rho_i "
+               "rho_j)"),
+        number("alpha", 0.1, "-",
+               "artificial viscosity, linear coefficient (0 with beta = 0: no viscosity)", 0, 1),
+        number("beta", 0, "-", "artificial viscosity, quadratic coefficient", 0, 2),
+        number("delta", 0.1, "-", "density diffusion coefficient (0: no diffusion)", 0, 1),
+        choice("diffusion_form", "fourtakas", {"fourtakas", "molteni_colagrossi"},
+               "fourtakas: minus the hydrostatic density difference; molteni_colagrossi: "
+               "plain")}});
+}
+
+}  // namespace flumen::fluid
