@@ -8,6 +8,7 @@
 #include <memory>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -91,6 +92,44 @@ inline std::vector<std::filesystem::directory_entry> shipped_scene_files() {
 inline nlohmann::json shipped_scene(const std::string& name) {
   auto json = read_json(std::string(FLUMEN_SOURCE_DIR) + "/configs/" + name);
   json["output"]["frame_interval"] = 0;
+  return json;
+}
+
+// The scene with fluid.continuity, fluid.momentum, viscosity.artificial and
+// diffusion.density replaced by one fluid.wcsph with the same options, first in the
+// list. The rates are the same to round-off (FusedFluidPass), so a test that asserts
+// physics runs faster with it and asserts the same. Call it after indexing components.
+inline nlohmann::json fused_fluid_terms(nlohmann::json json) {
+  nlohmann::json fused = {{"type", "fluid.wcsph"}, {"alpha", 0.0}, {"beta", 0.0}, {"delta", 0.0}};
+  nlohmann::json rest = nlohmann::json::array();
+  bool continuity = false, momentum = false;
+  for (const auto& c : json["components"]) {
+    const std::string type = c["type"];
+    if (c.value("gradient_correction", false) || c.value("enabled", true) == false ||
+        c.contains("name")) {
+      rest.push_back(c);
+      continue;
+    }
+    if (type == "fluid.continuity") {
+      continuity = true;
+      fused["continuity_form"] = c.value("form", "mass");
+    } else if (type == "fluid.momentum") {
+      momentum = true;
+      fused["momentum_form"] = c.value("form", "density_squared");
+    } else if (type == "viscosity.artificial") {
+      fused["alpha"] = c.value("alpha", 0.1);
+      fused["beta"] = c.value("beta", 0.0);
+    } else if (type == "diffusion.density") {
+      fused["delta"] = c.value("delta", 0.1);
+      fused["diffusion_form"] = c.value("form", "fourtakas");
+    } else {
+      rest.push_back(c);
+    }
+  }
+  if (!continuity || !momentum)
+    throw std::runtime_error("fused_fluid_terms: the scene has no plain continuity and momentum");
+  rest.insert(rest.begin(), fused);
+  json["components"] = rest;
   return json;
 }
 

@@ -1,5 +1,5 @@
 // The weakly compressible fluid in one pass over the neighbours: continuity, pressure
-// gradient, artificial viscosity and density diffusion (docs/physics/fluid.md 2.11).
+// gradient, artificial viscosity and density diffusion (docs/physics/fluid.md 2.12).
 #include <cmath>
 #include <vector>
 
@@ -163,7 +163,7 @@ void register_weakly_compressible(Registry& registry) {
        "continuity, pressure gradient, artificial viscosity and density diffusion in one "
        "neighbour pass",
        "seed eqs. (31)-(33); Monaghan (1992); Molteni & Colagrossi (2009); Fourtakas et al. "
-       "(2019); docs/physics/fluid.md 2.11",
+       "(2019); docs/physics/fluid.md 2.12",
        "D rho_i/Dt = sum_j m_j u_ij . grad_i W_ij (volume: rho_i sum_j V_j u_ij . grad_i W_ij)\n"
        "  + 2 delta h c0 sum_j psi_ij (x_ji . grad_i W_ij)/(r_ij^2 + 0.01 h^2) V_j  (fluid j)\n"
        "Du_i/Dt = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij + g\n"

@@ -36,9 +36,9 @@ class VelocityVerletIntegrator final : public Component<D> {
     if (first_) c.evaluate_rates(c.time), first_ = false;
     if (advection_cfl_ <= 0) return sub_step(c, c.time, time_step(c), false);
     // Dual time stepping (Zhang, Rezavand & Hu 2020, J. Comput. Phys. 404:109135, as in
-    // SPHinXsys): one advection step Dt = CFL_adv h / |u|max, whose
-    // first sub-step renews the neighbour list and kernel values and whose further
-    // acoustic sub-steps keep them. Over Dt no particle moves more than about CFL_adv h.
+    // SPHinXsys; docs/physics/integration.md 3.3): one advection step Dt = CFL_adv h / max(|u|max,
+    // sqrt(h |a|max)), whose first sub-step renews the neighbour list and kernel values and whose
+    // further acoustic sub-steps keep them. Over Dt no particle moves more than about CFL_adv h.
     const double Dt = advection_step(c);
     double tau = 0;
     while (tau < Dt * (1 - 1e-12)) {
@@ -53,10 +53,14 @@ class VelocityVerletIntegrator final : public Component<D> {
   double advection_step(IntegratorContext<D>& c) const {
     const auto& P = c.particles;
     const auto u = P.velocity();
+    const auto a = P.acceleration();
     const auto kind = P.kind();
     const double h = c.constants.smoothing_length;
-    const double v2 = reduce_max(
-        P.size(), 0.0, [&](std::size_t i) { return kind[i] == kFluid ? u[i].squaredNorm() : 0.0; });
+    // sqrt(h |a|) keeps Dt short where particles are thrown about: with |u|max alone a
+    // free-slip sloshing tank lost a particle through the wall (docs/performance.md).
+    const double v2 = reduce_max(P.size(), 0.0, [&](std::size_t i) {
+      return kind[i] == kFluid ? std::max(u[i].squaredNorm(), h * a[i].norm()) : 0.0;
+    });
     const double dt_ac = time_step(c);
     // At rest, and while the fluid starts to move, max_substeps acoustic steps bound it.
     if (v2 <= 0) return max_substeps_ * dt_ac;
@@ -110,13 +114,14 @@ void integrators::register_velocity_verlet(Registry& registry) {
        "integrator",
        "velocity Verlet (kick-drift-kick), one rate evaluation per step, second order",
        "Verlet (1967); Swope et al. (1982); SPHinXsys, DualSPHysics Verlet; "
-       "docs/physics/integration.md 3.2",
+       "Zhang, Rezavand & Hu (2020) J. Comput. Phys. 404:109135; "
+       "docs/physics/integration.md 3.2, docs/physics/integration.md 3.3",
        "u^(n+1/2) = u^n + dt/2 F^n,  rho^(n+1/2) = rho^n + dt/2 D^n,  x^(n+1) = x^n + dt "
        "u^(n+1/2)\n"
        "F^(n+1), D^(n+1) at (x^(n+1), u^(n+1/2), rho^(n+1/2)):  u^(n+1) = u^(n+1/2) + dt/2 "
        "F^(n+1),  rho^(n+1) = rho^(n+1/2) + dt/2 D^(n+1)\n"
        "dt = CFL min(limits), as integrator.symplectic\n"
-       "advection_cfl > 0: Dt = CFL_adv h / |u|max (at most max_substeps dt), "
+       "advection_cfl > 0: Dt = CFL_adv h / max(|u|max, sqrt(h |a|max)) (at most max_substeps dt), "
        "the neighbour list and kernel values renewed at its first sub-step only (Zhang, "
        "Rezavand & Hu 2020)",
        {number("cfl", 0.2, "-", "Courant number applied to the time-step limits", 0.01, 1.0),

@@ -56,25 +56,24 @@ nlohmann::json scene(const Options& o, bool fused) {
       components.push_back(
           {{"type", "diffusion.density"}, {"delta", o.delta}, {"form", o.diffusion}});
   }
-  return {
-      {"dimension", d},
-      {"fluid", {{"density", 1000}, {"gravity", g}}},
-      {"discretisation", {{"spacing", dp}, {"smoothing_ratio", 1.3}}},
-      {"domain", {{"min", dmin}, {"max", dmax}}},
-      {"geometry",
-       {{{"type", "fluid_box"},
-         {"min", lo},
-         {"max", hi},
-         {"hydrostatic", false},
-         {"jitter", 0.2},
-         {"seed", 3}},
-        {{"type", "wall_box"}, {"min", lo}, {"max", tank}, {"layers", 3}}}},
-      {"kernel", {{"type", "kernel.wendland_c2"}}},
-      {"eos", {{"type", "eos.tait"}, {"sound_speed", 20}}},
-      {"integrator", {{"type", "integrator.velocity_verlet"}, {"fixed_time_step", 2e-4}}},
-      {"components", components},
-      {"output", {{"frame_interval", 0}}},
-      {"run", {{"end_time", 1.0}, {"max_steps", 3}}}};
+  return {{"dimension", d},
+          {"fluid", {{"density", 1000}, {"gravity", g}}},
+          {"discretisation", {{"spacing", dp}, {"smoothing_ratio", 1.3}}},
+          {"domain", {{"min", dmin}, {"max", dmax}}},
+          {"geometry",
+           {{{"type", "fluid_box"},
+             {"min", lo},
+             {"max", hi},
+             {"hydrostatic", false},
+             {"jitter", 0.2},
+             {"seed", 3}},
+            {{"type", "wall_box"}, {"min", lo}, {"max", tank}, {"layers", 3}}}},
+          {"kernel", {{"type", "kernel.wendland_c2"}}},
+          {"eos", {{"type", "eos.tait"}, {"sound_speed", 20}}},
+          {"integrator", {{"type", "integrator.velocity_verlet"}, {"fixed_time_step", 2e-4}}},
+          {"components", components},
+          {"output", {{"frame_interval", 0}}},
+          {"run", {{"end_time", 1.0}, {"max_steps", 3}}}};
 }
 
 class FusedFluidPass : public ::testing::TestWithParam<Options> {};
@@ -120,21 +119,21 @@ TEST_P(FusedFluidPass, GivesTheRatesOfTheSeparateComponents) {
 
 INSTANTIATE_TEST_SUITE_P(
     Options, FusedFluidPass,
-    ::testing::Values(
-        Options{"dummy_no_slip_2d", "mass", "density_squared", "fourtakas", "boundary.dummy",
-                "no_slip", 0.02, 0, 0.1, 2},
-        Options{"dummy_free_slip_2d", "mass", "density_squared", "fourtakas", "boundary.dummy",
-                "free_slip", 0.1, 0, 0.1, 2},
-        Options{"volume_product_molteni_beta_2d", "volume", "density_product",
-                "molteni_colagrossi", "boundary.dummy", "no_slip", 0.05, 0.5, 0.05, 2},
-        Options{"no_viscosity_2d", "mass", "density_squared", "fourtakas", "boundary.dummy",
-                "no_slip", 0, 0, 0.1, 2},
-        Options{"no_diffusion_2d", "mass", "density_squared", "fourtakas", "boundary.dummy",
-                "no_slip", 0.02, 0, 0, 2},
-        Options{"ghost_walls_2d", "mass", "density_squared", "fourtakas", "boundary.ghost", "",
-                0.02, 0, 0.1, 2},
-        Options{"dummy_3d", "mass", "density_squared", "fourtakas", "boundary.dummy", "no_slip",
-                0.02, 0, 0.1, 3}),
+    ::testing::Values(Options{"dummy_no_slip_2d", "mass", "density_squared", "fourtakas",
+                              "boundary.dummy", "no_slip", 0.02, 0, 0.1, 2},
+                      Options{"dummy_free_slip_2d", "mass", "density_squared", "fourtakas",
+                              "boundary.dummy", "free_slip", 0.1, 0, 0.1, 2},
+                      Options{"volume_product_molteni_beta_2d", "volume", "density_product",
+                              "molteni_colagrossi", "boundary.dummy", "no_slip", 0.05, 0.5, 0.05,
+                              2},
+                      Options{"no_viscosity_2d", "mass", "density_squared", "fourtakas",
+                              "boundary.dummy", "no_slip", 0, 0, 0.1, 2},
+                      Options{"no_diffusion_2d", "mass", "density_squared", "fourtakas",
+                              "boundary.dummy", "no_slip", 0.02, 0, 0, 2},
+                      Options{"ghost_walls_2d", "mass", "density_squared", "fourtakas",
+                              "boundary.ghost", "", 0.02, 0, 0.1, 2},
+                      Options{"dummy_3d", "mass", "density_squared", "fourtakas", "boundary.dummy",
+                              "no_slip", 0.02, 0, 0.1, 3}),
     [](const auto& info) { return info.param.name; });
 
 }  // namespace

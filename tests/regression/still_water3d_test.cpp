@@ -34,7 +34,8 @@ TEST_P(StillWater3D, HydrostaticAtRestAfterTwoSeconds) {
     json["geometry"][0]["max"] = {0.4 - d, 0.4 - d, 1.0};
   }
   // When it runs for 2 s of physical time,
-  const auto s = test::run_to_snapshot(json);
+  // (the fluid terms in one pass, fluid.wcsph: the same rates to round-off, faster)
+  const auto s = test::run_to_snapshot(test::fused_fluid_terms(json));
   // Then the pressure is hydrostatic (relative L2 against rho g (H - z) at most 2 %), the
   // largest speed is below 1 % of sqrt(g H) and no particle came closer than dp/4 to a wall.
   const double H = 1.0, W = 0.4, g = 9.81, rho0 = 1000, dp = 0.05;

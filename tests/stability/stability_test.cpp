@@ -41,7 +41,8 @@ TEST(Stability, StillWaterTenSeconds) {
   scene["probes"] = {{{"type", "probe.conservation"}, {"interval", 0.1}}};
   // When it runs for 10 s of physical time,
   test::CommandRun run;
-  test::run_scene(scene, run);
+  // (the fluid terms in one pass, fluid.wcsph: the same rates to round-off, faster)
+  test::run_scene(test::fused_fluid_terms(scene), run);
   ASSERT_EQ(run.result.exit_code, 0) << run.result.output;
   const auto& c = run.conservation;
   const double H = 0.5, W = 1.0, M = c.at("mass").front();
@@ -72,7 +73,8 @@ nlohmann::json long_dam_break() {
   auto scene = test::shipped_scene("dambreak2d.json");
   scene["run"]["end_time"] = 0.75;
   scene["probes"] = {{{"type", "probe.conservation"}, {"interval", 0.005}}};
-  return scene;
+  // (the fluid terms in one pass, fluid.wcsph: the same rates to round-off, faster)
+  return test::fused_fluid_terms(scene);
 }
 
 void expect_dam_break_sound(const test::CommandRun& run, const char* label, double tank,
