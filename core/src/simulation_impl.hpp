@@ -55,8 +55,8 @@ class SimulationImpl final : public Simulation {
   void report_start(const std::string& out, bool writes, long max_steps);
   // After the first step: its dt and the number of steps it suggests.
   void report_first_step() const;
-  void run_phase(Phase phase, double time);
-  void evaluate_rates(double time, bool frozen = false);
+  void run_phase(Phase phase, double time, RateTerms terms = RateTerms::all);
+  void evaluate_rates(double time, bool frozen = false, RateTerms terms = RateTerms::all);
   void freeze_pair_geometry();
   // Brings positions along periodic axes back into [min, max).
   void wrap_periodic();

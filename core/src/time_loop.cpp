@@ -50,8 +50,9 @@ StepContext<D> SimulationImpl<D>::step_context(double time) {
 }
 
 template <int D>
-void SimulationImpl<D>::run_phase(Phase phase, double time) {
+void SimulationImpl<D>::run_phase(Phase phase, double time, RateTerms terms) {
   auto ctx = step_context(time);
+  ctx.terms = terms;
   for (std::size_t k : phase_stages_[static_cast<int>(phase)]) {
     auto& entry = stages_[k];
     const auto t0 = Clock::now();
@@ -136,7 +137,7 @@ void SimulationImpl<D>::wrap_periodic() {
 }
 
 template <int D>
-void SimulationImpl<D>::evaluate_rates(double time, bool frozen) {
+void SimulationImpl<D>::evaluate_rates(double time, bool frozen, RateTerms terms) {
   ++evaluations_;
   run_phase(Phase::boundary_motion, time);
   const auto t0 = Clock::now();
@@ -162,9 +163,9 @@ void SimulationImpl<D>::evaluate_rates(double time, bool frozen) {
   }
   if (!keep) refresh_positions_.assign(x.begin(), x.end());
   neighbour_seconds_ += seconds_since(t0);
-  run_phase(Phase::state, time);
-  run_phase(Phase::rates, time);
-  run_phase(Phase::coupling, time);
+  run_phase(Phase::state, time, terms);
+  run_phase(Phase::rates, time, terms);
+  run_phase(Phase::coupling, time, terms);
 }
 
 template <int D>
@@ -255,7 +256,9 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
 
   IntegratorContext<D> ictx{particles_, constants_, 0.0, 0, {}, {}, {}};
   ictx.evaluate_rates = [this](double t) { evaluate_rates(t); };
-  ictx.evaluate_rates_frozen = [this](double t) { evaluate_rates(t, true); };
+  ictx.evaluate_rates_as = [this](double t, bool keep, RateTerms terms) {
+    evaluate_rates(t, keep, terms);
+  };
   ictx.time_step = [this]() { return time_step_limit(); };
 
   s.min_dt = INFINITY;
@@ -413,13 +416,13 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
 // The members defined here, for both dimensions (the others: simulation.cpp).
 #define FLUMEN_TIME_LOOP(D)                                                      \
   template StepContext<D> SimulationImpl<D>::step_context(double);               \
-  template void SimulationImpl<D>::run_phase(Phase, double);                     \
+  template void SimulationImpl<D>::run_phase(Phase, double, RateTerms);          \
   template void SimulationImpl<D>::report_start(const std::string&, bool, long); \
   template void SimulationImpl<D>::report_first_step() const;                    \
   template std::string SimulationImpl<D>::when() const;                          \
   template bool SimulationImpl<D>::list_outdated() const;                        \
   template void SimulationImpl<D>::wrap_periodic();                              \
-  template void SimulationImpl<D>::evaluate_rates(double, bool);                 \
+  template void SimulationImpl<D>::evaluate_rates(double, bool, RateTerms);      \
   template void SimulationImpl<D>::freeze_pair_geometry();                       \
   template double SimulationImpl<D>::time_step_limit();                          \
   template RunSummary SimulationImpl<D>::run(const RunOptions&);

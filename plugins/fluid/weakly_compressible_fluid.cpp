@@ -17,7 +17,8 @@ namespace {
 //   Du_i/Dt    = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij  (seed eqs. 32-33)
 // The walls enter as in the separate components (the boundary component's decision).
 // alpha = beta = 0 leaves out the viscosity and delta = 0 the diffusion: the loop is then
-// compiled without them (four instances per dimension).
+// compiled without them. pressure_form riemann replaces the central pressure and
+// continuity terms by those of a Riemann solver (eight instances per dimension).
 template <int D>
 class WeaklyCompressibleFluid final : public Component<D> {
  public:
@@ -25,6 +26,7 @@ class WeaklyCompressibleFluid final : public Component<D> {
       : volume_continuity_(p.string("continuity_form") == "volume"),
         density_product_(p.string("momentum_form") == "density_product"),
         hydrostatic_(p.string("diffusion_form") == "fourtakas"),
+        riemann_(p.string("pressure_form") == "riemann"),
         alpha_(p.number("alpha")),
         beta_(p.number("beta")),
         delta_(p.number("delta")) {}
@@ -33,6 +35,8 @@ class WeaklyCompressibleFluid final : public Component<D> {
     h_ = k.smoothing_length;
     c0_ = s.eos().reference_sound_speed();
     hydro_ = hydrostatic_ ? -k.density * k.gravity[D - 1] / (c0_ * c0_) : 0.0;
+    rho0c0_ = k.density * c0_;
+    rho0g_ = -k.density * k.gravity[D - 1];
     exclude_walls_ = !s.walls().particles_in_sums;
     viscous_walls_ = s.walls().viscous_wall_particles;
     viscosity_ = alpha_ > 0 || beta_ > 0;
@@ -58,19 +62,26 @@ class WeaklyCompressibleFluid final : public Component<D> {
     }
     const bool diffusion = delta_ > 0;
     st.run([this, diffusion](StepContext<D>& c) {
-      if (viscosity_ && diffusion)
-        run<true, true>(c);
-      else if (viscosity_)
-        run<true, false>(c);
-      else if (diffusion)
-        run<false, true>(c);
+      if (riemann_)
+        dispatch<true>(c, diffusion);
       else
-        run<false, false>(c);
+        dispatch<false>(c, diffusion);
     });
   }
 
  private:
-  template <bool Viscosity, bool Diffusion>
+  template <bool Riemann>
+  void dispatch(StepContext<D>& c, bool diffusion) {
+    if (viscosity_ && diffusion)
+      run<Riemann, true, true>(c);
+    else if (viscosity_)
+      run<Riemann, true, false>(c);
+    else if (diffusion)
+      run<Riemann, false, true>(c);
+    else
+      run<Riemann, false, false>(c);
+  }
+  template <bool Riemann, bool Viscosity, bool Diffusion>
   void run(StepContext<D>& c) {
     const auto x = c[x_];
     const auto u = c[u_];
@@ -94,8 +105,12 @@ class WeaklyCompressibleFluid final : public Component<D> {
     const double alpha_c0 = alpha_ * c0_;
     std::span<double> rate;
     if constexpr (Viscosity) rate = c[rate_out_];
+    // A staggered integrator asks for one rate at a time (StepContext::terms).
+    const bool want_force = c.terms != RateTerms::density_rate;
+    const bool want_density = c.terms != RateTerms::acceleration;
     for_each_particle(n, [&](std::size_t i) {
-      if constexpr (Viscosity) rate[i] = 0;
+      if constexpr (Viscosity)
+        if (want_force) rate[i] = 0;
       if (kind[i] != kFluid) return;
       const Vec<D> ui = u[i];
       const double pi = p[i], rhoi = rho[i], pi_term = p_over_rho2_[i];
@@ -111,15 +126,35 @@ class WeaklyCompressibleFluid final : public Component<D> {
         const double mj = m[j];
         const double ux = (ui - u[j]).dot(xij);
         double coef = 0;  // of m_j F_ij x_ij in the acceleration
-        if (!(exclude_walls_ && wall)) {
-          divergence += (volume_continuity_ ? volume_[j] : mj) * ux * f;
-          coef = density_product_ ? (pi + p[j]) / (rhoi * rho[j]) : pi_term + p_over_rho2_[j];
+        if (exclude_walls_ && wall) {
+        } else if constexpr (Riemann) {
+          // The linearised acoustic Riemann problem along x_ij with the dissipation limiter
+          // of Zhang, Hu & Adams (2017, J. Comput. Phys. 335:605, eqs. 18-20, 25):
+          // U_L - U_R = -u_ij.x_ij / r (> 0 in compression), beta = min(3 (U_L - U_R)+/c0, 1),
+          //   2 P* = p_i + p_j + rho0 c0 beta (U_L - U_R)+,
+          //   2 (u_i - u*) . grad_i W_ij = (u_ij.x_ij + r (p_i - p_j - rho0 g z_ji)/(rho0 c0))
+          //   F_ij,
+          // the pressure jump less its hydrostatic part, so that water at rest stays so.
+          const double r = std::sqrt(xij.squaredNorm());
+          if (want_force) {
+            const double compression = r > 0 ? std::max(-ux / r, 0.0) : 0.0;
+            const double limiter = std::min(3 * compression / c0_, 1.0);
+            coef = (pi + p[j] + rho0c0_ * limiter * compression) / (rhoi * rho[j]);
+          }
+          if (want_density) {
+            const double p_jump = pi - p[j] + rho0g_ * xij[D - 1];
+            divergence += volume_[j] * (ux + r * p_jump / rho0c0_) * f;
+          }
+        } else {
+          if (want_density) divergence += (volume_continuity_ ? volume_[j] : mj) * ux * f;
+          if (want_force)
+            coef = density_product_ ? (pi + p[j]) / (rhoi * rho[j]) : pi_term + p_over_rho2_[j];
         }
         if constexpr (Viscosity || Diffusion) {
           const double r2 = xij.squaredNorm();
           const double inv = 1.0 / (r2 + eta2);
           if constexpr (Viscosity) {
-            if (viscous_walls_ || !wall) {
+            if (want_force && (viscous_walls_ || !wall)) {
               const double s = ux * inv;
               max_rate = std::max(max_rate, std::abs(s));
               if (ux < 0) {
@@ -129,22 +164,26 @@ class WeaklyCompressibleFluid final : public Component<D> {
             }
           }
           if constexpr (Diffusion)
-            if (!wall)
+            if (want_density && !wall)
               diffusion += (rho[j] - rhoi - hydro_ * xij[D - 1]) * (-f * r2) * inv * volume_[j];
         }
-        force += (mj * coef * f) * xij;
+        if (want_force) force += (mj * coef * f) * xij;
       }
-      a[i] -= force;
-      double rate_i = volume_continuity_ ? rhoi * divergence : divergence;
-      if constexpr (Diffusion) rate_i += diffusion_coef * diffusion;
-      drho[i] += rate_i;
-      if constexpr (Viscosity) rate[i] = max_rate;
+      if (want_force) {
+        a[i] -= force;
+        if constexpr (Viscosity) rate[i] = max_rate;
+      }
+      if (want_density) {
+        double rate_i = volume_continuity_ || Riemann ? rhoi * divergence : divergence;
+        if constexpr (Diffusion) rate_i += diffusion_coef * diffusion;
+        drho[i] += rate_i;
+      }
     });
   }
-  bool volume_continuity_, density_product_, hydrostatic_;
+  bool volume_continuity_, density_product_, hydrostatic_, riemann_;
   double alpha_, beta_, delta_;
   bool exclude_walls_ = false, viscous_walls_ = true, viscosity_ = false;
-  double h_ = 0, c0_ = 0, hydro_ = 0;
+  double h_ = 0, c0_ = 0, hydro_ = 0, rho0c0_ = 0, rho0g_ = 0;
   std::vector<double> p_over_rho2_, volume_;
   ScalarField rate_;
   Reading<VectorField> x_, u_;
@@ -170,7 +209,11 @@ void register_weakly_compressible(Registry& registry) {
        "Pi_ij = (-alpha c0 mu_ij + beta mu_ij^2)/rho_ij for u_ij . x_ij < 0, "
        "mu_ij = h u_ij . x_ij/(r_ij^2 + 0.01 h^2)\n"
        "the same rates as fluid.continuity + fluid.momentum + viscosity.artificial + "
-       "diffusion.density with the same options, to round-off",
+       "diffusion.density with the same options, to round-off\n"
+       "riemann: Du_i/Dt = -sum_j m_j 2 P*_ij/(rho_i rho_j) grad_i W_ij, 2 P* = p_i + p_j + "
+       "rho0 c0 beta (U_L - U_R)+, beta = min(3 (U_L - U_R)+/c0, 1), U_L - U_R = -u_ij.x_ij/r\n"
+       "  D rho_i/Dt = rho_i sum_j V_j (u_ij.x_ij + r (p_i - p_j - rho0 g z_ji)/(rho0 c0)) F_ij  "
+       "(Zhang, Hu & Adams 2017)",
        {choice("continuity_form", "mass", {"mass", "volume"},
                "mass: sum m_j u_ij.gradW; volume: rho_i sum (m_j/rho_j) u_ij.gradW"),
         choice("momentum_form", "density_squared", {"density_squared", "density_product"},
@@ -182,7 +225,11 @@ void register_weakly_compressible(Registry& registry) {
         number("delta", 0.1, "-", "density diffusion coefficient (0: no diffusion)", 0, 1),
         choice("diffusion_form", "fourtakas", {"fourtakas", "molteni_colagrossi"},
                "fourtakas: minus the hydrostatic density difference; molteni_colagrossi: "
-               "plain")}});
+               "plain"),
+        choice("pressure_form", "central", {"central", "riemann"},
+               "central: the pressure and continuity terms above (momentum_form, "
+               "continuity_form); riemann: the low-dissipation Riemann form of Zhang, Hu & "
+               "Adams (2017), usually with alpha = delta = 0")}});
 }
 
 }  // namespace flumen::fluid

@@ -23,7 +23,8 @@ class VelocityVerletIntegrator final : public Component<D> {
         fixed_dt_(p.number("fixed_time_step")),
         advection_cfl_(p.number("advection_cfl")),
         max_substeps_(static_cast<int>(p.integer("max_substeps"))),
-        predict_(p.boolean("predict")) {}
+        predict_(p.boolean("predict")),
+        staggered_(p.string("scheme") == "staggered") {}
   void setup(SetupContext<D>& s) override {
     auto& P = s.particles();
     u_half_ = P.add_vector("velocity_half", s.component_name());
@@ -34,7 +35,7 @@ class VelocityVerletIntegrator final : public Component<D> {
  private:
   double advance(IntegratorContext<D>& c) {
     if (first_) c.evaluate_rates(c.time), first_ = false;
-    if (advection_cfl_ <= 0) return sub_step(c, c.time, time_step(c), false);
+    if (advection_cfl_ <= 0) return step(c, c.time, time_step(c), false);
     // Dual time stepping (Zhang, Rezavand & Hu 2020, J. Comput. Phys. 404:109135, as in
     // SPHinXsys; docs/physics/integration.md 3.3): one advection step Dt = CFL_adv h / max(|u|max,
     // sqrt(h |a|max)), whose first sub-step renews the neighbour list and kernel values and whose
@@ -43,7 +44,7 @@ class VelocityVerletIntegrator final : public Component<D> {
     double tau = 0;
     while (tau < Dt * (1 - 1e-12)) {
       const double dt = std::min(time_step(c), Dt - tau);
-      tau += sub_step(c, c.time + tau, dt, tau > 0);
+      tau += step(c, c.time + tau, dt, tau > 0);
     }
     return tau;
   }
@@ -65,6 +66,49 @@ class VelocityVerletIntegrator final : public Component<D> {
     // At rest, and while the fluid starts to move, max_substeps acoustic steps bound it.
     if (v2 <= 0) return max_substeps_ * dt_ac;
     return std::min(advection_cfl_ * h / std::sqrt(v2), max_substeps_ * dt_ac);
+  }
+  double step(IntegratorContext<D>& c, double time, double dt, bool keep) {
+    return staggered_ ? staggered_step(c, time, dt, keep) : sub_step(c, time, dt, keep);
+  }
+  // SPHinXsys's acoustic step (Zhang, Rezavand & Hu 2020, sect. 3): the density and the
+  // position are advanced half a step, the acceleration evaluated there, the velocity
+  // advanced a whole step and the position the second half, then the density rate is
+  // evaluated with the new velocity for the density's second half step:
+  //   rho^(n+1/2) = rho^n + dt/2 D^n,  x^(n+1/2) = x^n + dt/2 u^n,
+  //   u^(n+1) = u^n + dt F(x^(n+1/2), rho^(n+1/2), u^n),  x^(n+1) = x^(n+1/2) + dt/2 u^(n+1),
+  //   rho^(n+1) = rho^(n+1/2) + dt/2 D(x^(n+1), rho^(n+1/2), u^(n+1)).
+  // The velocity and density are updated one after the other, as the two fields of the
+  // acoustic wave equation in a symplectic scheme. Two evaluations per step, each asking
+  // only for its rate (StepContext::terms); the second keeps the neighbour data of the
+  // first under dual time stepping.
+  double staggered_step(IntegratorContext<D>& c, double time, double dt, bool keep) {
+    auto& P = c.particles;
+    const double half = 0.5 * dt;
+    auto x = P.position();
+    auto u = P.velocity();
+    auto rho = P.density();
+    auto saved = P.vector(u_half_);  // the acceleration of the first half, kept
+    const auto a = P.acceleration();
+    const auto drho = P.density_rate();
+    const auto kind = P.kind();
+    for_each_particle(P.size(), [&](std::size_t i) {
+      rho[i] += half * drho[i];
+      if (kind[i] == kFluid) x[i] += half * u[i];
+    });
+    c.evaluate_rates_as(time + half, keep, RateTerms::acceleration);
+    for_each_particle(P.size(), [&](std::size_t i) {
+      saved[i] = a[i];
+      if (kind[i] != kFluid) return;
+      u[i] += dt * a[i];
+      x[i] += half * u[i];
+    });
+    c.evaluate_rates_as(time + dt, advection_cfl_ > 0, RateTerms::density_rate);
+    auto a_out = P.acceleration();
+    for_each_particle(P.size(), [&](std::size_t i) {
+      rho[i] += half * drho[i];
+      a_out[i] = saved[i];  // for the time-step limits and the observers
+    });
+    return dt;
   }
   double sub_step(IntegratorContext<D>& c, double time, double dt, bool frozen) {
     auto& P = c.particles;
@@ -88,10 +132,7 @@ class VelocityVerletIntegrator final : public Component<D> {
       x[i] += dt * uh[i];
       u[i] = uh[i] + ahead * a[i];
     });
-    if (frozen)
-      c.evaluate_rates_frozen(time + dt);
-    else
-      c.evaluate_rates(time + dt);
+    c.evaluate_rates_as(time + dt, frozen, RateTerms::all);
     for_each_particle(P.size(), [&](std::size_t i) {
       rho[i] = rh[i] + half * drho[i];
       if (kind[i] == kFluid) u[i] = uh[i] + half * a[i];
@@ -100,7 +141,7 @@ class VelocityVerletIntegrator final : public Component<D> {
   }
   double cfl_, fixed_dt_, advection_cfl_;
   int max_substeps_;
-  bool predict_;
+  bool predict_, staggered_;
   bool first_ = true;
   VectorField u_half_;
   ScalarField rho_half_;
@@ -135,6 +176,10 @@ void integrators::register_velocity_verlet(Registry& registry) {
                "the neighbour list and kernel values renewed once per advection step and kept "
                "over its acoustic sub-steps (0: off; SPHinXsys uses 0.25)",
                0, 1.0),
+        choice("scheme", "kick_drift_kick", {"kick_drift_kick", "staggered"},
+               "kick_drift_kick: one evaluation per step (predict applies); staggered: "
+               "SPHinXsys's acoustic step, the acceleration at the half step, then the "
+               "density rate with the new velocity (two evaluations, each for one rate)"),
         integer("max_substeps", 20,
                 "dual time stepping: at most this many acoustic sub-steps per advection step", 1,
                 1000)}});

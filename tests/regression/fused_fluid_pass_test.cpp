@@ -14,6 +14,7 @@ struct Options {
   std::string name, continuity, momentum, diffusion, wall, viscosity;
   double alpha, beta, delta;
   int dimension;
+  bool staggered = false;  // the staggered scheme: one evaluation for each rate
 };
 
 // A jittered water column of uniform density (not hydrostatic, so that the diffusion
@@ -56,6 +57,8 @@ nlohmann::json scene(const Options& o, bool fused) {
       components.push_back(
           {{"type", "diffusion.density"}, {"delta", o.delta}, {"form", o.diffusion}});
   }
+  nlohmann::json integrator = {{"type", "integrator.velocity_verlet"}, {"fixed_time_step", 2e-4}};
+  if (o.staggered) integrator["scheme"] = "staggered";
   return {{"dimension", d},
           {"fluid", {{"density", 1000}, {"gravity", g}}},
           {"discretisation", {{"spacing", dp}, {"smoothing_ratio", 1.3}}},
@@ -70,7 +73,7 @@ nlohmann::json scene(const Options& o, bool fused) {
             {{"type", "wall_box"}, {"min", lo}, {"max", tank}, {"layers", 3}}}},
           {"kernel", {{"type", "kernel.wendland_c2"}}},
           {"eos", {{"type", "eos.tait"}, {"sound_speed", 20}}},
-          {"integrator", {{"type", "integrator.velocity_verlet"}, {"fixed_time_step", 2e-4}}},
+          {"integrator", integrator},
           {"components", components},
           {"output", {{"frame_interval", 0}}},
           {"run", {{"end_time", 1.0}, {"max_steps", 3}}}};
@@ -133,7 +136,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Options{"ghost_walls_2d", "mass", "density_squared", "fourtakas",
                               "boundary.ghost", "", 0.02, 0, 0.1, 2},
                       Options{"dummy_3d", "mass", "density_squared", "fourtakas", "boundary.dummy",
-                              "no_slip", 0.02, 0, 0.1, 3}),
+                              "no_slip", 0.02, 0, 0.1, 3},
+                      // each rate alone, as the staggered scheme asks for them
+                      Options{"staggered_2d", "mass", "density_squared", "fourtakas",
+                              "boundary.dummy", "no_slip", 0.02, 0, 0.1, 2, true}),
     [](const auto& info) { return info.param.name; });
 
 }  // namespace

@@ -60,6 +60,12 @@ struct Writing {
   Field field;
 };
 
+// Which rates an evaluation is for. A staggered integrator (SPHinXsys's acoustic step,
+// docs/physics/integration.md 3.3) asks for the acceleration, moves the velocity, then
+// asks for the density rate: a stage may then skip the terms that are not wanted
+// (fluid.wcsph does); computing them anyway is correct, only slower.
+enum class RateTerms { all, acceleration, density_rate };
+
 // No restriction to a kind of particle (see StageBuilder).
 inline constexpr std::uint8_t kAnyKind = 0xff;
 
@@ -213,6 +219,7 @@ class StepContext {
   double time = 0;  // time of the state being evaluated (s)
   double dt = 0;    // current step (s)
   long step = 0;
+  RateTerms terms = RateTerms::all;  // which rates the integrator will use
   // Writes one row to a probe file opened with SetupContext::add_probe_output.
   std::function<void(int probe, std::span<const double> values)> write_probe;
 
@@ -243,10 +250,11 @@ struct IntegratorContext {
   double time = 0;
   long step = 0;
   std::function<void(double time)> evaluate_rates;  // runs boundary_motion .. coupling
-  // The same with the neighbour pairs and kernel values of the last evaluation kept
-  // (x_ij is taken anew): the acoustic sub-steps of dual time stepping (Zhang, Rezavand &
-  // Hu 2020). The integrator bounds how far particles move while the values are frozen.
-  std::function<void(double time)> evaluate_rates_frozen;
+  // The same, with keep_neighbours: the neighbour pairs, kernel values and x_ij of the
+  // last renewal kept (the acoustic sub-steps of dual time stepping, Zhang, Rezavand & Hu
+  // 2020; the integrator bounds how far particles move meanwhile), and `terms`: which
+  // rates will be used (StepContext::terms).
+  std::function<void(double time, bool keep_neighbours, RateTerms terms)> evaluate_rates_as;
   std::function<double()> time_step;  // after evaluate_rates: the allowed dt
 };
 
