@@ -72,11 +72,14 @@ void CellLinkedList<D>::find_neighbours(std::span<const Vec<D>> x, double radius
                                         const Kernel& kernel, double h, NeighbourList& out,
                                         std::span<const std::uint8_t> kind) const {
   // Two scans of the candidates (count, then fill) keep memory at the pairs
-  // themselves; with a Verlet skin the list is rebuilt only every few steps.
+  // themselves; with a Verlet skin the list is rebuilt only every few steps. The scans
+  // read a copy of the positions in cell order, so that each run of candidates is
+  // contiguous in memory.
   const std::size_t n = x.size();
   const std::size_t n_blocks = (n + kBlock - 1) / kBlock;
   const double r2max = radius * radius;
   const bool periodic = periodic_[0] || periodic_[1] || periodic_[2];
+  const bool keep_displacements = !out.frozen.empty();
   // shift[code] = -o . period for the image offsets o in {-1, 0, 1}^3.
   for (int code = 0; code < 27; ++code) {
     const int o[3] = {code % 3 - 1, (code / 3) % 3 - 1, code / 9 - 1};
@@ -85,6 +88,15 @@ void CellLinkedList<D>::find_neighbours(std::span<const Vec<D>> x, double radius
   Vec<D> shift[27];
   for (int code = 0; code < 27; ++code)
     for (int k = 0; k < D; ++k) shift[code][k] = out.shift[code][k];
+  sorted_x_.resize(n);
+  sorted_fluid_.resize(n);
+  for_each_particle(n, [&](std::size_t q) {
+    sorted_x_[q] = x[order_[q]];
+    sorted_fluid_[q] = kind.empty() || kind[order_[q]] == kFluid;
+  });
+  const Vec<D>* const sx = sorted_x_.data();
+  const std::uint8_t* const sfluid = sorted_fluid_.data();
+  const std::uint32_t* const order = order_.data();
   out.offset.resize(n + 1);
   out.offset[0] = 0;
   tbb::parallel_for(std::size_t(0), n_blocks, [&](std::size_t b) {
@@ -95,11 +107,11 @@ void CellLinkedList<D>::find_neighbours(std::span<const Vec<D>> x, double radius
       const bool any = kind.empty() || kind[i] == kFluid;  // i pairs with every kind
       for_each_cell_run(xi, [&](std::uint32_t first, std::uint32_t last, std::uint8_t image) {
         const Vec<D> xs = xi + shift[image];
-        for (std::uint32_t q = first; q < last; ++q) {
-          const std::uint32_t j = order_[q];
-          count += (xs - x[j]).squaredNorm() <= r2max && (j != i || image != 13) &&
-                   (any || kind[j] == kFluid);
-        }
+        // Branch-free (& not &&): a third of the candidates are accepted, unpredictably.
+        const bool same_image = image == NeighbourList::kSameImage;
+        for (std::uint32_t q = first; q < last; ++q)
+          count += ((xs - sx[q]).squaredNorm() <= r2max) & (any | sfluid[q]) &
+                   ((order[q] != i) | !same_image);
       });
       out.offset[i + 1] = count;
     }
@@ -115,25 +127,49 @@ void CellLinkedList<D>::find_neighbours(std::span<const Vec<D>> x, double radius
   }
   if (periodic && out.image.size() < out.j.size()) out.image.resize(out.j.size());
   if (!periodic) out.image.clear();
+  // Dual time stepping keeps x_ij with the list (NeighbourList::frozen): renewed here.
+  if (keep_displacements) out.frozen.resize(pairs * D);
   tbb::parallel_for(std::size_t(0), n_blocks, [&](std::size_t b) {
+    // Every candidate is written to a local buffer and kept by advancing the cursor by
+    // the test's outcome (no branch); full buffers and each particle's end flush it.
+    constexpr std::uint32_t kBuffer = 256;
+    std::uint32_t cand_q[kBuffer];
+    double cand_r2[kBuffer];
+    std::uint8_t cand_image[kBuffer];
     const std::size_t end = std::min(n, (b + 1) * kBlock);
     for (std::size_t i = b * kBlock; i < end; ++i) {
       std::size_t k = out.offset[i];
       const Vec<D> xi = x[i];
       const bool any = kind.empty() || kind[i] == kFluid;
-      for_each_cell_run(xi, [&](std::uint32_t first, std::uint32_t last, std::uint8_t image) {
-        const Vec<D> xs = xi + shift[image];
-        for (std::uint32_t q = first; q < last; ++q) {
-          const std::uint32_t j = order_[q];
-          const double r2 = (xs - x[j]).squaredNorm();
-          if (r2 <= r2max && (j != i || image != 13) && (any || kind[j] == kFluid)) {
-            out.j[k] = j;
-            out.w[k] = std::sqrt(r2);
-            if (periodic) out.image[k] = image;
-            ++k;
+      std::uint32_t c = 0;
+      const auto flush = [&] {
+        for (std::uint32_t t = 0; t < c; ++t, ++k) {
+          const std::uint32_t q = cand_q[t];
+          out.j[k] = order[q];
+          out.w[k] = std::sqrt(cand_r2[t]);
+          if (periodic) out.image[k] = cand_image[t];
+          if (keep_displacements) {
+            // As NeighbourList::displacement: x_i - x_j, then the image's shift.
+            Vec<D> d = xi - sx[q];
+            if (cand_image[t] != NeighbourList::kSameImage) d += shift[cand_image[t]];
+            for (int a = 0; a < D; ++a) out.frozen[D * k + a] = d[a];
           }
         }
+        c = 0;
+      };
+      for_each_cell_run(xi, [&](std::uint32_t first, std::uint32_t last, std::uint8_t image) {
+        const Vec<D> xs = xi + shift[image];
+        const bool same_image = image == NeighbourList::kSameImage;
+        for (std::uint32_t q = first; q < last; ++q) {
+          const double r2 = (xs - sx[q]).squaredNorm();
+          cand_q[c] = q;
+          cand_r2[c] = r2;
+          cand_image[c] = image;
+          c += (r2 <= r2max) & (any | sfluid[q]) & ((order[q] != i) | !same_image);
+          if (c == kBuffer) flush();
+        }
       });
+      flush();
     }
     const std::size_t p0 = out.offset[b * kBlock], p1 = out.offset[end];
     // r is read from w and overwritten element by element (allowed by Kernel::evaluate).
@@ -148,11 +184,19 @@ void CellLinkedList<D>::refresh_pairs(std::span<const Vec<D>> x, const Kernel& k
                                       NeighbourList& nl) {
   const std::size_t n = x.size();
   const std::size_t n_blocks = (n + kBlock - 1) / kBlock;
+  const bool keep_displacements = !nl.frozen.empty();
   tbb::parallel_for(std::size_t(0), n_blocks, [&](std::size_t b) {
     const std::size_t end = std::min(n, (b + 1) * kBlock);
     for (std::size_t i = b * kBlock; i < end; ++i)
-      for (std::size_t k = nl.begin(i); k < nl.end(i); ++k)
-        nl.w[k] = nl.displacement(x, i, k).norm();
+      for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
+        // x_ij from the current positions (displacement() would return the kept one).
+        Vec<D> d = x[i] - x[nl.j[k]];
+        if (!nl.image.empty() && nl.image[k] != NeighbourList::kSameImage)
+          for (int a = 0; a < D; ++a) d[a] += nl.shift[nl.image[k]][a];
+        if (keep_displacements)
+          for (int a = 0; a < D; ++a) nl.frozen[D * k + a] = d[a];
+        nl.w[k] = d.norm();
+      }
     const std::size_t p0 = nl.offset[b * kBlock], p1 = nl.offset[end];
     // r is read from w and overwritten element by element (allowed by Kernel::evaluate).
     kernel.evaluate(std::span<const double>(nl.w.data() + p0, p1 - p0), h,

@@ -143,11 +143,10 @@ void SimulationImpl<D>::evaluate_rates(double time, bool frozen, RateTerms terms
   const auto t0 = Clock::now();
   // Dual time stepping's acoustic sub-step keeps pairs and kernel values, and so also
   // the periodic images of the pairs: particles are wrapped after the step.
+  // Once an integrator has kept the geometry, the list keeps x_ij for good: each renewal
+  // writes it with w and f (the same values as from x), so no sub-step copies it.
   const bool keep = frozen && !list_stale_;
-  if (!keep) {
-    wrap_periodic();
-    neighbours_.frozen.clear();  // before the renewal, which takes x_ij from x
-  }
+  if (!keep) wrap_periodic();
   const auto x = particles_.position();
   if (keep) {
     if (neighbours_.frozen.empty()) freeze_pair_geometry();
@@ -161,7 +160,7 @@ void SimulationImpl<D>::evaluate_rates(double time, bool frozen, RateTerms terms
   } else {
     CellLinkedList<D>::refresh_pairs(x, *kernel_, constants_.smoothing_length, neighbours_);
   }
-  if (!keep) refresh_positions_.assign(x.begin(), x.end());
+  if (!keep && neighbours_.frozen.empty()) refresh_positions_.assign(x.begin(), x.end());
   neighbour_seconds_ += seconds_since(t0);
   run_phase(Phase::state, time, terms);
   run_phase(Phase::rates, time, terms);

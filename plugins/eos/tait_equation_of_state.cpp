@@ -30,11 +30,22 @@ class TaitEquationOfState final : public EquationOfState {
     b_ = c0_ * c0_ * rho0_ / gamma_;
   }
   void pressure(std::span<const double> rho, std::span<double> p) const override {
-    for (std::size_t i = 0; i < rho.size(); ++i)
-      p[i] = b_ * (std::pow(rho[i] / rho0_, gamma_) - 1) + pb_;
+    // The two exponents in use (1 and 7) as products: pow() cost 6 % of a dam break.
+    const double inv_rho0 = 1 / rho0_;
+    if (gamma_ == 1) {
+      for (std::size_t i = 0; i < rho.size(); ++i) p[i] = b_ * (rho[i] * inv_rho0 - 1) + pb_;
+    } else if (gamma_ == 7) {
+      for (std::size_t i = 0; i < rho.size(); ++i)
+        p[i] = b_ * (power7(rho[i] * inv_rho0) - 1) + pb_;
+    } else {
+      for (std::size_t i = 0; i < rho.size(); ++i)
+        p[i] = b_ * (std::pow(rho[i] * inv_rho0, gamma_) - 1) + pb_;
+    }
   }
   double pressure_of(double rho) const override {
-    return b_ * (std::pow(rho / rho0_, gamma_) - 1) + pb_;
+    const double r = rho / rho0_;
+    const double rg = gamma_ == 1 ? r : (gamma_ == 7 ? power7(r) : std::pow(r, gamma_));
+    return b_ * (rg - 1) + pb_;
   }
   // Inverse: rho = rho0 [(p - p_b)/B + 1]^(1/gamma).
   double density_of(double p) const override {
@@ -53,6 +64,10 @@ class TaitEquationOfState final : public EquationOfState {
   }
 
  private:
+  static double power7(double r) {
+    const double r2 = r * r;
+    return r2 * r2 * r2 * r;
+  }
   double rho0_, gamma_, pb_, c0_ = 0, b_ = 0;
 };
 

@@ -73,60 +73,99 @@ class WeaklyCompressibleFluid final : public Component<D> {
   template <bool Riemann>
   void dispatch(StepContext<D>& c, bool diffusion) {
     if (viscosity_ && diffusion)
-      run<Riemann, true, true>(c);
+      dispatch_terms<Riemann, true, true>(c);
     else if (viscosity_)
-      run<Riemann, true, false>(c);
+      dispatch_terms<Riemann, true, false>(c);
     else if (diffusion)
-      run<Riemann, false, true>(c);
+      dispatch_terms<Riemann, false, true>(c);
     else
-      run<Riemann, false, false>(c);
+      dispatch_terms<Riemann, false, false>(c);
   }
+  // A staggered integrator asks for one rate at a time (StepContext::terms): each choice
+  // is its own loop, which keeps the loop's live values in registers.
   template <bool Riemann, bool Viscosity, bool Diffusion>
+  void dispatch_terms(StepContext<D>& c) {
+    const bool frozen = !c.neighbours.frozen.empty();
+    switch (c.terms) {
+      case RateTerms::acceleration:
+        return frozen ? run<Riemann, Viscosity, Diffusion, true, false, true>(c)
+                      : run<Riemann, Viscosity, Diffusion, true, false, false>(c);
+      case RateTerms::density_rate:
+        return frozen ? run<Riemann, Viscosity, Diffusion, false, true, true>(c)
+                      : run<Riemann, Viscosity, Diffusion, false, true, false>(c);
+      case RateTerms::all:
+        break;
+    }
+    return frozen ? run<Riemann, Viscosity, Diffusion, true, true, true>(c)
+                  : run<Riemann, Viscosity, Diffusion, true, true, false>(c);
+  }
+  // Frozen: x_ij read from the list (dual time stepping's acoustic sub-steps), else from
+  // the positions. Every input of the pair loop is a local, so that the compiler keeps it
+  // in a register: the writes through a and drho could otherwise alias the members.
+  template <bool Riemann, bool Viscosity, bool Diffusion, bool WantForce, bool WantDensity,
+            bool Frozen>
   void run(StepContext<D>& c) {
-    const auto x = c[x_];
-    const auto u = c[u_];
-    const auto p = c[p_];
-    const auto m = c[m_];
-    const auto rho = c[rho_];
-    const auto kind = c[kind_];
-    const auto a = c[a_];
-    const auto drho = c[drho_];
+    constexpr bool want_force = WantForce, want_density = WantDensity;
+    const Vec<D>* const x = c[x_].data();
+    const Vec<D>* const u = c[u_].data();
+    const double* const p = c[p_].data();
+    const double* const m = c[m_].data();
+    const double* const rho = c[rho_].data();
+    const std::uint8_t* const kind = c[kind_].data();
+    Vec<D>* const a = c[a_].data();
+    double* const drho = c[drho_].data();
     const auto& nl = c.neighbours;
+    const std::uint32_t* const offset = nl.offset.data();
+    const std::uint32_t* const pair_j = nl.j.data();
+    const double* const pair_f = nl.f.data();
+    const double* const pair_x = nl.frozen.data();
+    const std::uint8_t* const image = nl.image.empty() ? nullptr : nl.image.data();
+    const auto& shift = nl.shift;
     const std::size_t n = c.size();
     // Per particle once: p/rho^2 and V = m/rho (capacity kept between evaluations).
     p_over_rho2_.resize(n);
     volume_.resize(n);
+    double* const p_over_rho2 = p_over_rho2_.data();
+    double* const volume = volume_.data();
     for_each_particle(n, [&](std::size_t i) {
-      p_over_rho2_[i] = p[i] / (rho[i] * rho[i]);
-      volume_[i] = m[i] / rho[i];
+      p_over_rho2[i] = p[i] / (rho[i] * rho[i]);
+      volume[i] = m[i] / rho[i];
     });
-    const double eta2 = 0.01 * h_ * h_;
-    const double diffusion_coef = 2 * delta_ * h_ * c0_;
-    const double alpha_c0 = alpha_ * c0_;
-    std::span<double> rate;
-    if constexpr (Viscosity) rate = c[rate_out_];
-    // A staggered integrator asks for one rate at a time (StepContext::terms).
-    const bool want_force = c.terms != RateTerms::density_rate;
-    const bool want_density = c.terms != RateTerms::acceleration;
+    const double h = h_, c0 = c0_, beta = beta_, hydro = hydro_, rho0c0 = rho0c0_, rho0g = rho0g_;
+    const double eta2 = 0.01 * h * h;
+    const double diffusion_coef = 2 * delta_ * h * c0;
+    const double alpha_c0 = alpha_ * c0;
+    const bool exclude_walls = exclude_walls_, viscous_walls = viscous_walls_,
+               volume_continuity = volume_continuity_, density_product = density_product_;
+    double* rate = nullptr;
+    if constexpr (Viscosity) rate = c[rate_out_].data();
     for_each_particle(n, [&](std::size_t i) {
-      if constexpr (Viscosity)
-        if (want_force) rate[i] = 0;
+      if constexpr (Viscosity && want_force) rate[i] = 0;
       if (kind[i] != kFluid) return;
+      const Vec<D> xi = x[i];
       const Vec<D> ui = u[i];
-      const double pi = p[i], rhoi = rho[i], pi_term = p_over_rho2_[i];
-      Vec<D> force = Vec<D>::Zero();  // sum_j m_j (pressure bracket + Pi_ij) F_ij x_ij
-      double divergence = 0;          // sum_j (m_j or V_j) u_ij . x_ij F_ij
-      double diffusion = 0;           // sum_j psi_ij (-F_ij r^2)/(r^2 + eta^2) V_j
+      const double pi = p[i], rhoi = rho[i], pi_term = p_over_rho2[i];
+      double force[D] = {};   // sum_j m_j (pressure bracket + Pi_ij) F_ij x_ij
+      double divergence = 0;  // sum_j (m_j or V_j) u_ij . x_ij F_ij
+      double diffusion = 0;   // sum_j psi_ij (-F_ij r^2)/(r^2 + eta^2) V_j
       double max_rate = 0;
-      for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-        const std::uint32_t j = nl.j[k];
+      const std::size_t k1 = offset[i + 1];
+      for (std::size_t k = offset[i]; k < k1; ++k) {
+        const std::uint32_t j = pair_j[k];
         const bool wall = kind[j] != kFluid;
-        const Vec<D> xij = nl.displacement(x, i, k);
-        const double f = nl.f[k];
+        Vec<D> xij;
+        if constexpr (Frozen) {
+          xij = Eigen::Map<const Vec<D>>(pair_x + D * k);
+        } else {
+          xij = xi - x[j];
+          if (image && image[k] != NeighbourList::kSameImage)
+            for (int d = 0; d < D; ++d) xij[d] += shift[image[k]][d];
+        }
+        const double f = pair_f[k];
         const double mj = m[j];
         const double ux = (ui - u[j]).dot(xij);
         double coef = 0;  // of m_j F_ij x_ij in the acceleration
-        if (exclude_walls_ && wall) {
+        if (exclude_walls && wall) {
         } else if constexpr (Riemann) {
           // The linearised acoustic Riemann problem along x_ij with the dissipation limiter
           // of Zhang, Hu & Adams (2017, J. Comput. Phys. 335:605, eqs. 18-20, 25):
@@ -136,45 +175,50 @@ class WeaklyCompressibleFluid final : public Component<D> {
           //   F_ij,
           // the pressure jump less its hydrostatic part, so that water at rest stays so.
           const double r = std::sqrt(xij.squaredNorm());
-          if (want_force) {
+          if constexpr (want_force) {
             const double compression = r > 0 ? std::max(-ux / r, 0.0) : 0.0;
-            const double limiter = std::min(3 * compression / c0_, 1.0);
-            coef = (pi + p[j] + rho0c0_ * limiter * compression) / (rhoi * rho[j]);
+            const double limiter = std::min(3 * compression / c0, 1.0);
+            coef = (pi + p[j] + rho0c0 * limiter * compression) / (rhoi * rho[j]);
           }
-          if (want_density) {
-            const double p_jump = pi - p[j] + rho0g_ * xij[D - 1];
-            divergence += volume_[j] * (ux + r * p_jump / rho0c0_) * f;
+          if constexpr (want_density) {
+            const double p_jump = pi - p[j] + rho0g * xij[D - 1];
+            divergence += volume[j] * (ux + r * p_jump / rho0c0) * f;
           }
         } else {
-          if (want_density) divergence += (volume_continuity_ ? volume_[j] : mj) * ux * f;
-          if (want_force)
-            coef = density_product_ ? (pi + p[j]) / (rhoi * rho[j]) : pi_term + p_over_rho2_[j];
+          if constexpr (want_density) divergence += (volume_continuity ? volume[j] : mj) * ux * f;
+          if constexpr (want_force)
+            coef = density_product ? (pi + p[j]) / (rhoi * rho[j]) : pi_term + p_over_rho2[j];
         }
         if constexpr (Viscosity || Diffusion) {
           const double r2 = xij.squaredNorm();
           const double inv = 1.0 / (r2 + eta2);
-          if constexpr (Viscosity) {
-            if (want_force && (viscous_walls_ || !wall)) {
+          if constexpr (Viscosity && want_force) {
+            if (viscous_walls || !wall) {
+              // A branch on the sign of u_ij . x_ij: measured faster than a branch-free form,
+              // which pays the division by rho_ij for every pair.
               const double s = ux * inv;
               max_rate = std::max(max_rate, std::abs(s));
               if (ux < 0) {
-                const double mu = h_ * s;
-                coef += (-alpha_c0 * mu + beta_ * mu * mu) / (0.5 * (rhoi + rho[j]));
+                const double mu = h * s;
+                coef += (-alpha_c0 * mu + beta * mu * mu) / (0.5 * (rhoi + rho[j]));
               }
             }
           }
-          if constexpr (Diffusion)
-            if (want_density && !wall)
-              diffusion += (rho[j] - rhoi - hydro_ * xij[D - 1]) * (-f * r2) * inv * volume_[j];
+          if constexpr (Diffusion && want_density)
+            if (!wall)
+              diffusion += (rho[j] - rhoi - hydro * xij[D - 1]) * (-f * r2) * inv * volume[j];
         }
-        if (want_force) force += (mj * coef * f) * xij;
+        if constexpr (want_force) {
+          const double scale = mj * coef * f;
+          for (int d = 0; d < D; ++d) force[d] += scale * xij[d];
+        }
       }
-      if (want_force) {
-        a[i] -= force;
+      if constexpr (want_force) {
+        for (int d = 0; d < D; ++d) a[i][d] -= force[d];
         if constexpr (Viscosity) rate[i] = max_rate;
       }
-      if (want_density) {
-        double rate_i = volume_continuity_ || Riemann ? rhoi * divergence : divergence;
+      if constexpr (want_density) {
+        double rate_i = volume_continuity || Riemann ? rhoi * divergence : divergence;
         if constexpr (Diffusion) rate_i += diffusion_coef * diffusion;
         drho[i] += rate_i;
       }

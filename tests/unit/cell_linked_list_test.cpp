@@ -149,6 +149,69 @@ TEST(CellLinkedList, PeriodicAxesMatchMinimumImageBruteForce) {
   check_periodic_against_brute_force<3>({0.98, 0.98, 0.98}, 6);
 }
 
+TEST(CellLinkedList, ADenseClusterKeepsEveryPair) {
+  // Given 700 particles within one support of each other (more neighbours than the fill
+  // pass's buffer of 256 candidates) beside a sparse lattice,
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 0.04);
+  std::vector<Vec<2>> x;
+  for (int k = 0; k < 700; ++k) x.emplace_back(0.5 + u(rng), 0.5 + u(rng));
+  for (int a = 0; a < 10; ++a)
+    for (int b = 0; b < 10; ++b) x.emplace_back(0.05 + 0.1 * a, 0.05 + 0.1 * b);
+  CellLinkedList<2> cells;
+  cells.configure(Vec<2>(0, 0), Vec<2>(1, 1), 0.1);
+  cells.build(x);
+  NeighbourList nl;
+  DistanceKernel kernel;
+  cells.find_neighbours(x, 0.1, kernel, 1.0, nl);
+  // Then each particle has exactly its brute-force neighbours, with their distances.
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    std::set<std::uint32_t> brute;
+    for (std::size_t j = 0; j < x.size(); ++j)
+      if (j != i && (x[i] - x[j]).squaredNorm() <= 0.01)
+        brute.insert(static_cast<std::uint32_t>(j));
+    std::set<std::uint32_t> found(nl.j.begin() + nl.begin(i), nl.j.begin() + nl.end(i));
+    ASSERT_EQ(found.size(), nl.end(i) - nl.begin(i)) << "duplicate pair for particle " << i;
+    ASSERT_EQ(found, brute) << "particle " << i;
+    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k)
+      ASSERT_EQ(nl.w[k], (x[i] - x[nl.j[k]]).norm());
+  }
+  EXPECT_GE(nl.end(0) - nl.begin(0), 699u);
+}
+
+TEST(CellLinkedList, KeptDisplacementsAreRenewedWithTheList) {
+  // Given a list that keeps x_ij (dual time stepping) in a doubly periodic box,
+  const double radius = 0.12, L = 0.98;
+  auto x = random_points<2>(2000, L, radius, 9);
+  for (auto& p : x)
+    for (int k = 0; k < 2; ++k) p[k] = std::min(p[k], std::nextafter(L, 0.0));
+  CellLinkedList<2> cells;
+  cells.configure(Vec<2>::Zero(), Vec<2>::Constant(L), radius, {L, L, 0});
+  cells.build(x);
+  NeighbourList nl;
+  DistanceKernel kernel;
+  nl.frozen.assign(1, 0.0);  // non-empty: the list keeps displacements
+  const auto check = [&](const char* when) {
+    // Then the kept x_ij of every pair is bitwise the one computed from the positions.
+    ASSERT_EQ(nl.frozen.size(), 2 * nl.pair_count()) << when;
+    NeighbourList live = nl;
+    live.frozen.clear();
+    for (std::size_t i = 0; i < x.size(); ++i)
+      for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
+        const Vec<2> kept = nl.displacement(std::span<const Vec<2>>(x), i, k);
+        const Vec<2> from_x = live.displacement(std::span<const Vec<2>>(x), i, k);
+        ASSERT_EQ(kept[0], from_x[0]) << when << ", particle " << i;
+        ASSERT_EQ(kept[1], from_x[1]) << when << ", particle " << i;
+      }
+  };
+  // When the list is built, and when its pairs are refreshed after a move,
+  cells.find_neighbours(x, radius, kernel, 1.0, nl);
+  check("after the build");
+  for (auto& p : x) p += Vec<2>(1e-3, -2e-3);
+  CellLinkedList<2>::refresh_pairs(x, kernel, 1.0, nl);
+  check("after the refresh");
+}
+
 TEST(CellLinkedList, RefusesAPeriodShorterThanThreeSupports) {
   CellLinkedList<2> cells;
   EXPECT_THROW(cells.configure(Vec<2>(0, 0), Vec<2>(0.3, 1), 0.12, {0.3, 0, 0}), InputError);

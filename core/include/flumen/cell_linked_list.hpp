@@ -36,12 +36,14 @@ class CellLinkedList {
   // reads r from w and overwrites it element by element, so r and w may alias. Given
   // the particle kinds, pairs of two non-fluid particles are left out (no stage uses
   // wall-wall pairs; in 3D they are half the list). With a periodic axis the pairs'
-  // images are filled in (NeighbourList::image, shift).
+  // images are filled in (NeighbourList::image, shift). A list that holds kept
+  // displacements (NeighbourList::frozen non-empty) gets them renewed too.
   void find_neighbours(std::span<const Vec<D>> x, double radius, const Kernel& kernel, double h,
                        NeighbourList& out, std::span<const std::uint8_t> kind = {}) const;
 
-  // Recomputes w and f of the existing pairs from current positions (for a list
-  // built with a skin: pairs beyond the support get w = f = 0).
+  // Recomputes w and f (and kept displacements, if any) of the existing pairs from
+  // current positions (for a list built with a skin: pairs beyond the support get
+  // w = f = 0).
   static void refresh_pairs(std::span<const Vec<D>> x, const Kernel& kernel, double h,
                             NeighbourList& list);
 
@@ -112,6 +114,9 @@ class CellLinkedList {
   std::array<bool, 3> periodic_{false, false, false};
   std::array<int, 3> n_{1, 1, 1};
   std::vector<std::uint32_t> cell_of_, order_, cell_start_, cursor_;
+  // find_neighbours' copies of positions and fluid flags in cell order (scratch).
+  mutable std::vector<Vec<D>> sorted_x_;
+  mutable std::vector<std::uint8_t> sorted_fluid_;
 };
 
 extern template class CellLinkedList<2>;
