@@ -220,6 +220,9 @@ int cmd_bench(const Options& o) {
               s.neighbours_per_particle);
   std::printf("  particle-steps per second    %.4g\n", s.particle_steps_per_second);
   std::printf("  ns per particle per step     %.1f\n", ns);
+  // The staggered scheme's two half evaluations per sub-step count as two here.
+  std::printf("  ns per particle per rate evaluation  %.1f\n",
+              1e9 * s.wall_seconds / (double(s.particles) * std::max(1L, s.rate_evaluations)));
   if (s.end_time > 0)
     std::printf("  wall s per particle per simulated s  %.4g\n",
                 s.wall_seconds / (s.particles * s.end_time));

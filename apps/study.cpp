@@ -154,6 +154,7 @@ int run_study(const StudyOptions& o) {
   // One row per run; per point the mean wall time and throughput over the repetitions.
   struct Row {
     double metric = NAN, wall = 0, rate = 0, memory = 0;
+    std::vector<double> extra;  // also_report, in order
     long particles = 0, steps = 0;
     std::string status;
   };
@@ -163,6 +164,8 @@ int run_study(const StudyOptions& o) {
     Row row;
     row.status = summary.value("status", "missing");
     row.metric = row.status == "completed" ? metric_of(s, r.dir, summary) : NAN;
+    for (const auto& m : s.also_report)
+      row.extra.push_back(row.status == "completed" ? metric_value(m, r.dir, summary) : NAN);
     row.wall = summary.value("wall_time_s", 0.0);
     row.rate = summary.value("particle_steps_per_second", 0.0);
     row.memory = summary.value("peak_memory_mib", 0.0);
@@ -195,8 +198,9 @@ int run_study(const StudyOptions& o) {
   csv << "point,repetition";
   for (const auto& a : s.axes) csv << "," << a.name;
   if (s.resolution_axis >= 0) csv << ",resolution";
-  csv << "," << s.metric.name
-      << ",wall_time_s,particle_steps_per_second,peak_memory_mib,particles,steps,pareto,status\n";
+  csv << "," << s.metric.name;
+  for (const auto& m : s.also_report) csv << "," << m.name;
+  csv << ",wall_time_s,particle_steps_per_second,peak_memory_mib,particles,steps,pareto,status\n";
   for (std::size_t p = 0; p < points.size(); ++p)
     for (std::size_t k = 0; k < rows[p].size(); ++k) {
       const Row& r = rows[p][k];
@@ -205,9 +209,10 @@ int run_study(const StudyOptions& o) {
         csv << ",\"" << s.axes[a].labels[points[p].value[a]] << "\"";
       if (s.resolution_axis >= 0)
         csv << "," << s.axes[s.resolution_axis].numbers[points[p].value[s.resolution_axis]];
-      csv << "," << number(r.metric, "%.6g") << "," << r.wall << "," << r.rate << "," << r.memory
-          << "," << r.particles << "," << r.steps << "," << (pareto[p] ? 1 : 0) << ",\"" << r.status
-          << "\"\n";
+      csv << "," << number(r.metric, "%.6g");
+      for (const double e : r.extra) csv << "," << number(e, "%.6g");
+      csv << "," << r.wall << "," << r.rate << "," << r.memory << "," << r.particles << ","
+          << r.steps << "," << (pareto[p] ? 1 : 0) << ",\"" << r.status << "\"\n";
     }
   csv.close();
 
@@ -223,17 +228,20 @@ int run_study(const StudyOptions& o) {
   if (s.resolution_axis >= 0) md << "![error against resolution](error_vs_resolution.png)\n";
   md << "\n|";
   for (const auto& a : s.axes) md << " " << a.name << " |";
-  md << " " << s.metric.name
-     << " | wall time (s) | particle-steps/s | peak memory (MiB) | Pareto |\n|";
-  for (std::size_t a = 0; a < s.axes.size() + 5; ++a) md << "---|";
+  md << " " << s.metric.name << " |";
+  for (const auto& m : s.also_report) md << " " << m.name << " |";
+  md << " wall time (s) | particle-steps/s | peak memory (MiB) | Pareto |\n|";
+  for (std::size_t a = 0; a < s.axes.size() + s.also_report.size() + 5; ++a) md << "---|";
   md << "\n";
   for (std::size_t p = 0; p < points.size(); ++p) {
     md << "|";
     for (std::size_t a = 0; a < s.axes.size(); ++a)
       md << " " << s.axes[a].labels[points[p].value[a]] << " |";
     const std::string status = rows[p][0].status;
-    md << " " << (status == "completed" ? number(metric[p]) : "failed") << " | "
-       << number(wall[p], "%.1f") << " | " << number(rate[p], "%.3g") << " | "
+    md << " " << (status == "completed" ? number(metric[p]) : "failed") << " |";
+    for (const double e : rows[p][0].extra)
+      md << " " << (status == "completed" ? number(e) : "failed") << " |";
+    md << " " << number(wall[p], "%.1f") << " | " << number(rate[p], "%.3g") << " | "
        << number(memory[p], "%.0f") << " | " << (pareto[p] ? "yes" : "") << " |\n";
   }
   if (s.resolution_axis >= 0) {

@@ -35,6 +35,8 @@ std::vector<std::vector<double>> read_numeric_csv(const std::string& path) {
 
 // Mean relative deviation of the scaled probe column from the reference over the window
 // (the probe linearly interpolated at the reference times); NaN if it does not cover it.
+// With by_peak: the mean absolute deviation over the largest |reference| in the window
+// (for signals that pass through zero, such as a wall pressure before the impact).
 double probe_reference_error(const Metric& m, const fs::path& run) {
   const std::string probe = (run / "probes" / (m.probe + ".csv")).string();
   std::ifstream in(probe);
@@ -48,7 +50,7 @@ double probe_reference_error(const Metric& m, const fs::path& run) {
   if (col >= std::ptrdiff_t(names.size())) return NAN;
   const auto sim = read_numeric_csv(probe);
   const auto ref = read_numeric_csv(m.reference);
-  double sum = 0;
+  double sum = 0, peak = 0;
   int n = 0;
   for (const auto& r : ref) {
     const double T = r.at(m.ref_t), V = r.at(m.ref_v);
@@ -59,10 +61,12 @@ double probe_reference_error(const Metric& m, const fs::path& run) {
     const double t0 = sim[k - 1][0] * m.time_scale, t1 = sim[k][0] * m.time_scale;
     const double w = t1 > t0 ? (T - t0) / (t1 - t0) : 0;
     const double v = ((1 - w) * sim[k - 1][col] + w * sim[k][col]) * m.value_scale;
-    sum += std::abs(v - V) / std::abs(V);
+    sum += m.by_peak ? std::abs(v - V) : std::abs(v - V) / std::abs(V);
+    peak = std::max(peak, std::abs(V));
     ++n;
   }
-  return n ? sum / n : NAN;
+  if (!n) return NAN;
+  return m.by_peak ? sum / n / peak : sum / n;
 }
 
 }  // namespace
@@ -78,9 +82,13 @@ json read_summary(const fs::path& run) {
 }
 
 double metric_of(const Study& s, const fs::path& run, const json& summary) {
-  if (s.metric.type == "probe_reference") return probe_reference_error(s.metric, run);
+  return metric_value(s.metric, run, summary);
+}
+
+double metric_value(const Metric& m, const fs::path& run, const json& summary) {
+  if (m.type == "probe_reference") return probe_reference_error(m, run);
   try {
-    return summary.at(json::json_pointer(s.metric.pointer)).get<double>();
+    return summary.at(json::json_pointer(m.pointer)).get<double>();
   } catch (const json::exception&) {
     return NAN;
   }

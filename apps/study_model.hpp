@@ -33,6 +33,7 @@ struct Metric {
   std::string type, name, probe, column, reference, pointer;
   double time_scale = 1, value_scale = 1, window_lo = -INFINITY, window_hi = INFINITY;
   int ref_t = 0, ref_v = 1;
+  bool by_peak = false;  // "relative_to": "peak" (else each reference value)
 };
 
 struct Study {
@@ -43,6 +44,7 @@ struct Study {
   int resolution_axis = -1;
   std::string plot_group;  // axis that colours the plots (default: all but the resolution)
   Metric metric;
+  std::vector<Metric> also_report;  // further metrics, reported beside the first (columns)
   int repetitions = 1, threads_per_run = 1, parallel_runs = 0;
 };
 
@@ -57,5 +59,7 @@ json read_summary(const fs::path& run);
 // The study's metric of one finished run: a probe against the reference data, or a
 // summary figure.
 double metric_of(const Study& s, const fs::path& run, const json& summary);
+// One metric of a finished run (the study's or one of also_report).
+double metric_value(const Metric& m, const fs::path& run, const json& summary);
 
 }  // namespace flumen::study

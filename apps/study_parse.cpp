@@ -29,6 +29,50 @@ std::string override_text(const std::string& path, const json& v) {
   return path + "=" + v.dump();
 }
 
+const json& need(const Study& s, const json& o, const char* key, const std::string& path) {
+  if (!o.is_object() || !o.contains(key))
+    throw InputError(where(s, path) + "missing \"" + key + "\"");
+  return o.at(key);
+}
+
+// One metric object (the study's "metric" or an entry of "also_report") at JSON path at.
+Metric parse_metric(const Study& s, const json& m, const std::string& at) {
+  const auto need = [&](const json& o, const char* key, const std::string& path) -> const json& {
+    return study::need(s, o, key, path);
+  };
+  Metric out;
+  out.type = need(m, "type", at).get<std::string>();
+  out.name = m.value("name", "error");
+  if (out.type == "probe_reference") {
+    out.probe = need(m, "probe", at).get<std::string>();
+    out.column = need(m, "column", at).get<std::string>();
+    out.reference = (s.dir / need(m, "reference", at).get<std::string>()).string();
+    if (!fs::exists(out.reference))
+      throw InputError(where(s, at + "/reference") + out.reference + " not found");
+    out.time_scale = m.value("time_scale", 1.0);
+    out.value_scale = m.value("value_scale", 1.0);
+    if (m.contains("window")) {
+      out.window_lo = m.at("window").at(0).get<double>();
+      out.window_hi = m.at("window").at(1).get<double>();
+    }
+    const std::string relative_to = m.value("relative_to", "value");
+    if (relative_to != "value" && relative_to != "peak")
+      throw InputError(where(s, at + "/relative_to") + "'" + relative_to +
+                       "': expected value or peak");
+    out.by_peak = relative_to == "peak";
+    if (m.contains("reference_columns")) {
+      out.ref_t = m.at("reference_columns").at(0).get<int>();
+      out.ref_v = m.at("reference_columns").at(1).get<int>();
+    }
+  } else if (out.type == "summary") {
+    out.pointer = need(m, "pointer", at).get<std::string>();
+  } else {
+    throw InputError(where(s, at + "/type") + "'" + out.type +
+                     "': expected probe_reference or summary");
+  }
+  return out;
+}
+
 }  // namespace
 
 Study parse_study(const std::string& file) {
@@ -44,9 +88,7 @@ Study parse_study(const std::string& file) {
     throw InputError(file + ": malformed JSON: " + e.what());
   }
   auto need = [&](const json& o, const char* key, const std::string& path) -> const json& {
-    if (!o.is_object() || !o.contains(key))
-      throw InputError(where(s, path) + "missing \"" + key + "\"");
-    return o.at(key);
+    return study::need(s, o, key, path);
   };
   try {
     s.name = j.value("name", s.file.stem().string());
@@ -109,30 +151,13 @@ Study parse_study(const std::string& file) {
           return a.name == s.plot_group;
         }))
       throw InputError(where(s, "/plot_group") + "'" + s.plot_group + "' is not a grid axis");
-    const json& m = need(j, "metric", "/");
-    s.metric.type = need(m, "type", "/metric").get<std::string>();
-    s.metric.name = m.value("name", "error");
-    if (s.metric.type == "probe_reference") {
-      s.metric.probe = need(m, "probe", "/metric").get<std::string>();
-      s.metric.column = need(m, "column", "/metric").get<std::string>();
-      s.metric.reference = (s.dir / need(m, "reference", "/metric").get<std::string>()).string();
-      if (!fs::exists(s.metric.reference))
-        throw InputError(where(s, "/metric/reference") + s.metric.reference + " not found");
-      s.metric.time_scale = m.value("time_scale", 1.0);
-      s.metric.value_scale = m.value("value_scale", 1.0);
-      if (m.contains("window")) {
-        s.metric.window_lo = m.at("window").at(0).get<double>();
-        s.metric.window_hi = m.at("window").at(1).get<double>();
-      }
-      if (m.contains("reference_columns")) {
-        s.metric.ref_t = m.at("reference_columns").at(0).get<int>();
-        s.metric.ref_v = m.at("reference_columns").at(1).get<int>();
-      }
-    } else if (s.metric.type == "summary") {
-      s.metric.pointer = need(m, "pointer", "/metric").get<std::string>();
-    } else {
-      throw InputError(where(s, "/metric/type") + "'" + s.metric.type +
-                       "': expected probe_reference or summary");
+    s.metric = parse_metric(s, need(j, "metric", "/"), "/metric");
+    if (j.contains("also_report")) {
+      const json& extra = j.at("also_report");
+      if (!extra.is_array())
+        throw InputError(where(s, "/also_report") + "expected an array of metrics");
+      for (std::size_t k = 0; k < extra.size(); ++k)
+        s.also_report.push_back(parse_metric(s, extra[k], "/also_report/" + std::to_string(k)));
     }
     s.repetitions = j.value("repetitions", 1);
     s.threads_per_run = j.value("threads_per_run", 1);

@@ -119,16 +119,25 @@ void CellLinkedList<D>::find_neighbours(std::span<const Vec<D>> x, double radius
   for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
   const std::size_t pairs = out.offset[n];
   if (out.j.size() < pairs) {
-    // Grow geometrically so that a run settles to no allocation per step.
-    const std::size_t cap = pairs + pairs / 4;
+    // Grow by 1/8 beyond the need, so that a run settles to no allocation per step. The
+    // old arrays are freed first (their contents are rewritten below): growing in place
+    // would hold old and new at once, the run's peak memory.
+    const std::size_t cap = pairs + pairs / 8;
+    for (auto* v : {&out.w, &out.f}) {
+      std::vector<double>().swap(*v);
+      v->resize(cap);
+    }
+    std::vector<std::uint32_t>().swap(out.j);
     out.j.resize(cap);
-    out.w.resize(cap);
-    out.f.resize(cap);
+    if (periodic) std::vector<std::uint8_t>().swap(out.image);
   }
   if (periodic && out.image.size() < out.j.size()) out.image.resize(out.j.size());
   if (!periodic) out.image.clear();
   // Dual time stepping keeps x_ij with the list (NeighbourList::frozen): renewed here.
-  if (keep_displacements) out.frozen.resize(pairs * D);
+  if (keep_displacements && out.frozen.size() < pairs * D) {
+    std::vector<double>().swap(out.frozen);
+    out.frozen.resize((pairs + pairs / 8) * D);
+  }
   tbb::parallel_for(std::size_t(0), n_blocks, [&](std::size_t b) {
     // Every candidate is written to a local buffer and kept by advancing the cursor by
     // the test's outcome (no branch); full buffers and each particle's end flush it.

@@ -49,10 +49,11 @@ class TaitEquationOfState final : public EquationOfState {
   }
   // Inverse: rho = rho0 [(p - p_b)/B + 1]^(1/gamma).
   double density_of(double p) const override {
-    return rho0_ * std::pow(std::max((p - pb_) / b_ + 1, 0.0), 1 / gamma_);
+    const double r = std::max((p - pb_) / b_ + 1, 0.0);
+    return rho0_ * (gamma_ == 1 ? r : std::pow(r, 1 / gamma_));
   }
   double sound_speed(double rho) const override {
-    return c0_ * std::pow(rho / rho0_, 0.5 * (gamma_ - 1));
+    return gamma_ == 1 ? c0_ : c0_ * std::pow(rho / rho0_, 0.5 * (gamma_ - 1));
   }
   double reference_sound_speed() const override { return c0_; }
   double reference_density() const override { return rho0_; }

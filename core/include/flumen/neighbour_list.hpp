@@ -23,7 +23,8 @@ struct NeighbourList {
   std::vector<std::uint8_t> image;  // per pair; empty when no axis is periodic
   std::array<std::array<double, 3>, 27> shift{};
   // Once an integrator keeps the geometry over sub-steps (dual time stepping): x_ij of
-  // every pair (pair_count() * D) as of the last renewal of w and f; else empty.
+  // every pair (the first pair_count() * D values) as of the last renewal of w and f;
+  // else empty.
   std::vector<double> frozen;
 
   std::size_t begin(std::size_t i) const { return offset[i]; }

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Cost per particle-step against the particle count, 1 and 2 threads (issue 12, point 3):
+# the SPHinXsys dam break in 2D (configs/benchmarks/sphinxsys_dambreak2d.json) and the
+# still-water column in 3D (configs/still_water3d.json), both with the fused fluid pass,
+# Wendland C2 at h = 1.3 dp, kick-drift-kick velocity Verlet and the neighbour list rebuilt
+# at every step (neighbour_skin 0): one list build and one rate evaluation per step at
+# every size, so that the figures compare. Prints one line per run; docs/performance.md.
+# usage: tools/scaling_bench.sh [build/bin/flumen] [steps_2d_scale]
+set -euo pipefail
+flumen=${1:-build/bin/flumen}
+common=(--set 'integrator={"type":"integrator.velocity_verlet","predict":true,"cfl":0.25}'
+        --set discretisation.neighbour_skin=0
+        --set discretisation.smoothing_ratio=1.3)
+fused='[{"type":"fluid.wcsph","alpha":0.02,"delta":0.1},{"type":"boundary.dummy"}]'
+run() {  # label scene spacing steps threads
+  local out
+  out=$("$flumen" bench "$2" --steps "$4" --threads "$5" --set discretisation.spacing="$3" \
+        "${common[@]}" --set "components=$fused" 2>/dev/null)
+  local n ns nse mem
+  n=$(grep 'particles (fluid' <<<"$out" | awk '{print $5}')
+  ns=$(grep 'ns per particle per step' <<<"$out" | awk '{print $6}')
+  nse=$(grep 'per rate evaluation' <<<"$out" | awk '{print $7}')
+  mem=$(grep 'peak memory' <<<"$out" | sed 's/.*(\([0-9]*\) B per particle)/\1/')
+  printf '%-4s dp=%-8s particles=%-9s threads=%s steps=%-4s ns/particle-step=%-8s ns/particle-evaluation=%-8s B/particle=%s\n' \
+    "$1" "$3" "$n" "$5" "$4" "$ns" "$nse" "$mem"
+}
+for threads in 1 2; do
+  run 2D configs/benchmarks/sphinxsys_dambreak2d.json 0.02 400 "$threads"
+  run 2D configs/benchmarks/sphinxsys_dambreak2d.json 0.005 40 "$threads"
+  run 2D configs/benchmarks/sphinxsys_dambreak2d.json 0.0015 8 "$threads"
+  run 3D configs/still_water3d.json 0.0117 20 "$threads"
+  run 3D configs/still_water3d.json 0.0054 4 "$threads"
+done
