@@ -16,18 +16,21 @@ run() {  # label scene spacing steps threads
   local out
   out=$("$flumen" bench "$2" --steps "$4" --threads "$5" --set discretisation.spacing="$3" \
         "${common[@]}" --set "components=$fused" 2>/dev/null)
-  local n ns nse mem
+  local n ns mem pairs
   n=$(grep 'particles (fluid' <<<"$out" | awk '{print $5}')
   ns=$(grep 'ns per particle per step' <<<"$out" | awk '{print $6}')
-  nse=$(grep 'per rate evaluation' <<<"$out" | awk '{print $7}')
+  pairs=$(grep 'neighbours per particle' <<<"$out" | awk '{print $4}')
   mem=$(grep 'peak memory' <<<"$out" | sed 's/.*(\([0-9]*\) B per particle)/\1/')
-  printf '%-4s dp=%-8s particles=%-9s threads=%s steps=%-4s ns/particle-step=%-8s ns/particle-evaluation=%-8s B/particle=%s\n' \
-    "$1" "$3" "$n" "$5" "$4" "$ns" "$nse" "$mem"
+  printf '%-4s dp=%-8s particles=%-9s threads=%s steps=%-4s ns/particle-step=%-8s pairs/particle=%-5s ns/pair-step=%-6s B/particle=%s\n' \
+    "$1" "$3" "$n" "$5" "$4" "$ns" "$pairs" "$(awk -v a="$ns" -v b="$pairs" 'BEGIN{printf "%.1f", a/b}')" "$mem"
 }
-for threads in 1 2; do
-  run 2D configs/benchmarks/sphinxsys_dambreak2d.json 0.02 400 "$threads"
-  run 2D configs/benchmarks/sphinxsys_dambreak2d.json 0.005 40 "$threads"
-  run 2D configs/benchmarks/sphinxsys_dambreak2d.json 0.0015 8 "$threads"
-  run 3D configs/still_water3d.json 0.0117 20 "$threads"
-  run 3D configs/still_water3d.json 0.0054 4 "$threads"
+# 1 and 2 threads one after the other for each size: the machine's speed drifts by tens of
+# per cent over minutes, and the speed-up is read from neighbouring runs.
+for size in "2D configs/benchmarks/sphinxsys_dambreak2d.json 0.02 400" \
+            "2D configs/benchmarks/sphinxsys_dambreak2d.json 0.005 40" \
+            "2D configs/benchmarks/sphinxsys_dambreak2d.json 0.0015 8" \
+            "3D configs/still_water3d.json 0.0117 20" \
+            "3D configs/still_water3d.json 0.0054 4"; do
+  read -r label scene dp steps <<<"$size"
+  for threads in 1 2; do run "$label" "$scene" "$dp" "$steps" "$threads"; done
 done

@@ -34,7 +34,10 @@ TEST_P(StillWater3D, HydrostaticAtRestAfterTwoSeconds) {
     json["geometry"][0]["max"] = {0.4 - d, 0.4 - d, 1.0};
   }
   // When it runs for 2 s of physical time,
-  // (the fluid terms in one pass, fluid.wcsph: the same rates to round-off, faster)
+  // (faster than the shipped scene: the fluid terms in one pass, fluid.wcsph, the same
+  // rates to round-off; and kick-drift-kick velocity Verlet at the scene's CFL 0.2, one
+  // rate evaluation a step against the symplectic scheme's two)
+  json["integrator"] = {{"type", "integrator.velocity_verlet"}, {"predict", true}, {"cfl", 0.2}};
   const auto s = test::run_to_snapshot(test::fused_fluid_terms(json));
   // Then the pressure is hydrostatic (relative L2 against rho g (H - z) at most 2 %), the
   // largest speed is below 1 % of sqrt(g H) and no particle came closer than dp/4 to a wall.

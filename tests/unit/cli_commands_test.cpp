@@ -316,6 +316,50 @@ TEST(CliCommands, StudyReportsAFailedRunAndKeepsTheOthers) {
   EXPECT_NE(table.find("| 0 | "), std::string::npos) << table;
 }
 
+TEST(CliCommands, StudyReportsFurtherMetricsAndTheirNormalisation) {
+  // Given the dam break for 5 ms (its front stays at the column's width L = 0.146 m to
+  // 0.1 %) and a reference front of 2 L at t = 2 ms and 4 L at 4 ms,
+  test::TempDir dir;
+  test::write_text(dir.file("reference.csv"), "# t, x\nt,x\n0.002,0.292\n0.004,0.584\n");
+  const auto front = [](const char* name, const char* relative_to) {
+    return nlohmann::json{{"type", "probe_reference"},
+                          {"name", name},
+                          {"probe", "front"},
+                          {"column", "x_front"},
+                          {"reference", "reference.csv"},
+                          {"relative_to", relative_to}};
+  };
+  const std::string study = dir.file("study.json");
+  test::write_text(
+      study,
+      nlohmann::json{{"scene", std::string(FLUMEN_SOURCE_DIR) + "/configs/dambreak2d.json"},
+                     {"set", {{"output.frame_interval", 0}, {"run.end_time", 0.005}}},
+                     {"grid", {{{"name", "cfl"}, {"path", "integrator.cfl"}, {"values", {0.2}}}}},
+                     {"metric", front("by_peak", "peak")},
+                     {"also_report", {front("by_value", "value")}},
+                     {"output", "out"}}
+          .dump());
+  // When it runs,
+  const auto r = test::run_flumen("study " + study + " --no-plots");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Then the metric relative to the peak is (L + 3 L)/2 / 4 L = 0.5, and the one relative to
+  // each value, reported beside it, is (1/2 + 3/4)/2 = 0.625.
+  std::ifstream csv(dir.file("out/study.csv"));
+  std::string header, row;
+  std::getline(csv, header);
+  std::getline(csv, row);
+  EXPECT_EQ(header.rfind("point,repetition,cfl,by_peak,by_value,wall_time_s", 0), 0u) << header;
+  std::vector<std::string> cells;
+  std::stringstream ss(row);
+  for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+  ASSERT_GE(cells.size(), 5u) << row;
+  EXPECT_NEAR(std::stod(cells[3]), 0.5, 0.003) << row;
+  EXPECT_NEAR(std::stod(cells[4]), 0.625, 0.003) << row;
+  std::ifstream md(dir.file("out/study.md"));
+  const std::string table((std::istreambuf_iterator<char>(md)), {});
+  EXPECT_NE(table.find("| cfl | by_peak | by_value | wall time (s) |"), std::string::npos) << table;
+}
+
 TEST(CliCommands, HydrostaticProbeReadsZeroErrorOnTheHydrostaticStart) {
   // The still tank starts with rho = EOS^-1(rho0 g (H - z)): after one step of 10 us the
   // probe's pressure error and speed are (near) zero, and with the surface 0.1 m off
