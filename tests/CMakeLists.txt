@@ -9,7 +9,9 @@ set(FLUMEN_TEST_DEFINITIONS
   FLUMEN_TEST_THROWING_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_plugins_throwing")
 
 include(GoogleTest)
-function(flumen_test name label)
+# cost: ctest starts the tests of higher COST first, so that the long regression and
+# stability cases do not run alone at the end while the other core idles.
+function(flumen_test name label cost)
   add_executable(${name} ${ARGN} ${CMAKE_CURRENT_SOURCE_DIR}/test_threads.cpp)
   target_link_libraries(${name} PRIVATE flumen::core GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ${FLUMEN_TEST_DEFINITIONS})
@@ -19,7 +21,7 @@ function(flumen_test name label)
                    flumen_boundaries flumen_integrators flumen_probes flumen_diffusion flumen_motions
                    flumen_initial flumen_corrections)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS ${label} TIMEOUT 1500
+    PROPERTIES LABELS ${label} TIMEOUT 1500 COST ${cost}
     ENVIRONMENT "FLUMEN_PLUGIN_PATH=;GTEST_COLOR=no;FLUMEN_TEST_THREADS=1")
 endfunction()
 
@@ -34,7 +36,7 @@ configure_file(plugins/wrong_abi.manifest.json ${CMAKE_CURRENT_BINARY_DIR}/test_
 configure_file(plugins/duplicate/duplicate.manifest.json ${CMAKE_CURRENT_BINARY_DIR}/test_plugins_duplicate/duplicate.manifest.json COPYONLY)
 configure_file(plugins/missing_library.manifest.json ${CMAKE_CURRENT_BINARY_DIR}/test_plugins/missing_library.manifest.json COPYONLY)
 
-flumen_test(unit_tests unit
+flumen_test(unit_tests unit 1
   unit/cell_linked_list_test.cpp
   unit/parameters_test.cpp
   unit/particle_store_test.cpp
@@ -53,17 +55,17 @@ flumen_test(unit_tests unit
 flumen_add_plugin(flumen_test_throwing SOURCES plugins/throwing_plugin.cpp
                   OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_plugins_throwing)
 
-flumen_test(cli_tests unit unit/cli_errors_test.cpp unit/cli_commands_test.cpp unit/geometry_test.cpp
+flumen_test(cli_tests unit 2 unit/cli_errors_test.cpp unit/cli_commands_test.cpp unit/geometry_test.cpp
   unit/plugin_errors_test.cpp unit/output_fields_test.cpp unit/instances_test.cpp)
 add_dependencies(cli_tests flumen_test_wrong_abi flumen_test_throwing)
 # The planner's header is the core's own (not installed): the unit test reaches into core/src.
 target_include_directories(unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
-flumen_test(regression_tests regression regression/dambreak2d_test.cpp regression/still_water_test.cpp regression/piston_test.cpp
+flumen_test(regression_tests regression 50 regression/dambreak2d_test.cpp regression/still_water_test.cpp regression/piston_test.cpp
   regression/dambreak_buchner_test.cpp regression/still_water3d_test.cpp regression/viscous_flow_test.cpp
   regression/momentum_conservation_test.cpp regression/taylor_green_test.cpp
   regression/gradient_correction_test.cpp regression/moving_objects_test.cpp
   regression/fused_fluid_pass_test.cpp)
-flumen_test(stability_tests stability stability/stability_test.cpp)
+flumen_test(stability_tests stability 100 stability/stability_test.cpp)
 
 # Out-of-tree plugin: install the core to a temporary prefix, build examples/ against it.
 add_test(NAME example_plugin_out_of_tree
@@ -73,7 +75,7 @@ add_test(NAME example_plugin_out_of_tree
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/example_plugin_test.cmake)
 # Both tests below drive the build tree (install, build a target): never at the same time.
 set_tests_properties(example_plugin_out_of_tree PROPERTIES LABELS install TIMEOUT 900
-                     RESOURCE_LOCK build_tree)
+                     RESOURCE_LOCK build_tree COST 200)
 
 # The SDK refuses at compile time a stage that writes through a read handle, reaches the
 # particle store without a declaration, or declares a write of the kind column.
@@ -85,7 +87,7 @@ add_test(NAME sdk_access_is_checked_at_compile_time
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/compile_checks.cmake)
 set_tests_properties(sdk_access_is_checked_at_compile_time PROPERTIES LABELS unit TIMEOUT 600
-                     RESOURCE_LOCK build_tree)
+                     RESOURCE_LOCK build_tree COST 200)
 
 # Every reference of a comment or manifest to docs/physics resolves to a section there.
 find_package(Python3 COMPONENTS Interpreter)
