@@ -45,6 +45,27 @@ std::vector<Vec<D>> random_points(std::size_t n, double extent, double radius, u
   return x;
 }
 
+// Every particle's neighbours in nl equal the brute-force set {j != i : r_ij <= radius},
+// once each, with w = r_ij (DistanceKernel); counts the pairs at exactly the radius.
+template <int D>
+void expect_brute_force_neighbours(const std::vector<Vec<D>>& x, double radius,
+                                   const NeighbourList& nl, std::size_t& at_radius) {
+  at_radius = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    std::set<std::uint32_t> brute;
+    for (std::size_t j = 0; j < x.size(); ++j)
+      if (j != i && (x[i] - x[j]).squaredNorm() <= radius * radius) {
+        brute.insert(static_cast<std::uint32_t>(j));
+        if ((x[i] - x[j]).squaredNorm() == radius * radius) ++at_radius;
+      }
+    std::set<std::uint32_t> found(nl.j.begin() + nl.begin(i), nl.j.begin() + nl.end(i));
+    ASSERT_EQ(found.size(), nl.end(i) - nl.begin(i)) << "duplicate pair for particle " << i;
+    ASSERT_EQ(found, brute) << "particle " << i;
+    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k)
+      ASSERT_EQ(nl.w[k], (x[i] - x[nl.j[k]]).norm()) << "particle " << i;
+  }
+}
+
 template <int D>
 void check_against_brute_force(unsigned seed) {
   // Given random particles in a box (with pairs at exactly r = radius and a duplicate),
@@ -59,19 +80,7 @@ void check_against_brute_force(unsigned seed) {
   cells.find_neighbours(x, radius, kernel, 1.0, nl);
   // Then every particle's neighbours equal the brute-force set {j != i : r_ij <= radius}.
   std::size_t at_radius = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    std::set<std::uint32_t> brute;
-    for (std::size_t j = 0; j < x.size(); ++j)
-      if (j != i && (x[i] - x[j]).squaredNorm() <= radius * radius) {
-        brute.insert(static_cast<std::uint32_t>(j));
-        if ((x[i] - x[j]).squaredNorm() == radius * radius) ++at_radius;
-      }
-    std::set<std::uint32_t> found(nl.j.begin() + nl.begin(i), nl.j.begin() + nl.end(i));
-    ASSERT_EQ(found.size(), nl.end(i) - nl.begin(i)) << "duplicate pair for particle " << i;
-    ASSERT_EQ(found, brute) << "particle " << i;
-    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k)
-      ASSERT_DOUBLE_EQ(nl.w[k], (x[i] - x[nl.j[k]]).norm());
-  }
+  expect_brute_force_neighbours<D>(x, radius, nl, at_radius);
   EXPECT_GT(at_radius, 10u) << "the set must contain pairs exactly at the support radius";
   // And the order is a permutation sorted by cell.
   auto order = cells.order();
@@ -165,17 +174,8 @@ TEST(CellLinkedList, ADenseClusterKeepsEveryPair) {
   DistanceKernel kernel;
   cells.find_neighbours(x, 0.1, kernel, 1.0, nl);
   // Then each particle has exactly its brute-force neighbours, with their distances.
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    std::set<std::uint32_t> brute;
-    for (std::size_t j = 0; j < x.size(); ++j)
-      if (j != i && (x[i] - x[j]).squaredNorm() <= 0.01)
-        brute.insert(static_cast<std::uint32_t>(j));
-    std::set<std::uint32_t> found(nl.j.begin() + nl.begin(i), nl.j.begin() + nl.end(i));
-    ASSERT_EQ(found.size(), nl.end(i) - nl.begin(i)) << "duplicate pair for particle " << i;
-    ASSERT_EQ(found, brute) << "particle " << i;
-    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k)
-      ASSERT_EQ(nl.w[k], (x[i] - x[nl.j[k]]).norm());
-  }
+  std::size_t at_radius = 0;
+  expect_brute_force_neighbours<2>(x, 0.1, nl, at_radius);
   EXPECT_GE(nl.end(0) - nl.begin(0), 699u);
 }
 
