@@ -40,18 +40,19 @@ class VelocityVerletIntegrator final : public Component<D> {
     // SPHinXsys; docs/physics/integration.md 3.3): one advection step Dt = CFL_adv h / max(|u|max,
     // sqrt(h |a|max)), whose first sub-step renews the neighbour list and kernel values and whose
     // further acoustic sub-steps keep them. Over Dt no particle moves more than about CFL_adv h.
-    const double Dt = advection_step(c);
+    double dt_ac = time_step(c);  // of the first sub-step, which also bounds Dt
+    const double Dt = advection_step(c, dt_ac);
     double tau = 0;
     while (tau < Dt * (1 - 1e-12)) {
-      const double dt = std::min(time_step(c), Dt - tau);
-      tau += step(c, c.time + tau, dt, tau > 0);
+      if (tau > 0) dt_ac = time_step(c);
+      tau += step(c, c.time + tau, std::min(dt_ac, Dt - tau), tau > 0);
     }
     return tau;
   }
   double time_step(IntegratorContext<D>& c) const {
     return fixed_dt_ > 0 ? fixed_dt_ : cfl_ * c.time_step();
   }
-  double advection_step(IntegratorContext<D>& c) const {
+  double advection_step(IntegratorContext<D>& c, double dt_ac) const {
     const auto& P = c.particles;
     const auto u = P.velocity();
     const auto a = P.acceleration();
@@ -62,7 +63,6 @@ class VelocityVerletIntegrator final : public Component<D> {
     const double v2 = reduce_max(P.size(), 0.0, [&](std::size_t i) {
       return kind[i] == kFluid ? std::max(u[i].squaredNorm(), h * a[i].norm()) : 0.0;
     });
-    const double dt_ac = time_step(c);
     // At rest, and while the fluid starts to move, max_substeps acoustic steps bound it.
     if (v2 <= 0) return max_substeps_ * dt_ac;
     return std::min(advection_cfl_ * h / std::sqrt(v2), max_substeps_ * dt_ac);
