@@ -29,6 +29,10 @@ class VelocityVerletIntegrator final : public Component<D> {
     auto& P = s.particles();
     u_half_ = P.add_vector("velocity_half", s.component_name());
     rho_half_ = P.add_scalar("density_half", s.component_name());
+    if (predict_) {
+      u_ahead_ = P.add_vector("velocity_predicted", s.component_name());
+      rho_ahead_ = P.add_scalar("density_predicted", s.component_name());
+    }
     s.set_integrator([this](IntegratorContext<D>& c) { return advance(c); });
   }
 
@@ -124,18 +128,23 @@ class VelocityVerletIntegrator final : public Component<D> {
     // Kick and drift; with `predict`, the rates are evaluated at the state predicted for
     // the step's end (u, rho advanced by a second half kick with the old rates).
     const double ahead = predict_ ? half : 0.0;
+    auto up = predict_ ? P.vector(u_ahead_) : uh;
+    auto rp = predict_ ? P.scalar(rho_ahead_) : rh;
     for_each_particle(P.size(), [&](std::size_t i) {
       rh[i] = rho[i] + half * drho[i];
-      rho[i] = rh[i] + ahead * drho[i];
+      rho[i] = rp[i] = rh[i] + ahead * drho[i];
       if (kind[i] != kFluid) return;
       uh[i] = u[i] + half * a[i];
       x[i] += dt * uh[i];
-      u[i] = uh[i] + ahead * a[i];
+      u[i] = up[i] = uh[i] + ahead * a[i];
     });
     c.evaluate_rates_as(time + dt, frozen, RateTerms::all);
+    // What the state phase changed during the evaluation (a Shepard filter, a wall
+    // density clamp or extrapolation) is kept: the second half kick is added to it. The
+    // difference is exactly zero where nothing changed, so those values are as before.
     for_each_particle(P.size(), [&](std::size_t i) {
-      rho[i] = rh[i] + half * drho[i];
-      if (kind[i] == kFluid) u[i] = uh[i] + half * a[i];
+      rho[i] = rh[i] + half * drho[i] + (rho[i] - rp[i]);
+      if (kind[i] == kFluid) u[i] = uh[i] + half * a[i] + (u[i] - up[i]);
     });
     return dt;
   }
@@ -143,8 +152,8 @@ class VelocityVerletIntegrator final : public Component<D> {
   int max_substeps_;
   bool predict_, staggered_;
   bool first_ = true;
-  VectorField u_half_;
-  ScalarField rho_half_;
+  VectorField u_half_, u_ahead_;
+  ScalarField rho_half_, rho_ahead_;
 };
 
 }  // namespace

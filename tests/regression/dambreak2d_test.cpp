@@ -93,7 +93,13 @@ TEST_P(DamBreakFront, SurgeFrontAgainstKoshizukaOka) {
   json["components"][3]["type"] = c.wall_method;
   const auto changes = nlohmann::json::parse(c.scene_set);  // kept alive for items()
   for (const auto& [path, value] : changes.items()) json[pointer(path)] = value;
-  const test::SceneFile scene(json);
+  // Run faster than the shipped scene: velocity Verlet at the scene's CFL 0.2 (one rate
+  // evaluation a step, against two of the symplectic scheme) and the fluid terms in one
+  // pass (fluid.wcsph, the same rates to round-off). Measured (2026-12-16), front error
+  // with the shipped scheme and with this one: dummy 4.61 % and 4.62 %, repulsive 10.60 %
+  // both, ghost 8.08 % and 8.24 %, semi-analytic 1.51 % and 1.55 %.
+  json["integrator"] = {{"type", "integrator.velocity_verlet"}, {"predict", true}, {"cfl", 0.2}};
+  const test::SceneFile scene(test::fused_fluid_terms(json));
   PluginCatalog catalog({FLUMEN_PLUGIN_BUILD_DIR});
   auto sim = Simulation::create(load_scene(scene.path), catalog);
   RunOptions o;
@@ -108,8 +114,8 @@ TEST_P(DamBreakFront, SurgeFrontAgainstKoshizukaOka) {
   EXPECT_LE(mean, c.bound);
 }
 
-// Measured (dp = L/40): dummy 4.6 %, repulsive 10.6 %, ghost (no slip) 7.9 %,
-// semi-analytic 1.5 %; every method's front runs ahead of the experiment except the
+// Measured (dp = L/40): dummy 4.6 %, repulsive 10.6 %, ghost (no slip) 8.2 %,
+// semi-analytic 1.6 %; every method's front runs ahead of the experiment except the
 // semi-analytic one with its no-slip wall term (free slip: 4.3 %).
 INSTANTIATE_TEST_SUITE_P(
     WallMethods, DamBreakFront,

@@ -25,8 +25,9 @@ std::vector<std::string> force_components() {
 // A fully periodic box of fluid with the lattice jittered by 30 % of dp and a
 // hydrostatic density that jumps at the vertical period, so that the flow is violent
 // and disordered; with gravity g the total momentum must follow P(t) = P(0) + M g t.
+// The 3D box is the smallest the periodic neighbour search allows (3 supports and slack).
 nlohmann::json periodic_scene(int d, const std::string& component) {
-  const double side = d == 2 ? 0.4 : 0.3, dp = d == 2 ? 0.01 : 0.02;
+  const double side = d == 2 ? 0.4 : 0.28, dp = d == 2 ? 0.01 : 0.02;  // 1600, 2744 particles
   nlohmann::json box = nlohmann::json::array(), zero = nlohmann::json::array(),
                  gravity = nlohmann::json::array();
   for (int k = 0; k < d; ++k) {
@@ -46,7 +47,7 @@ nlohmann::json periodic_scene(int d, const std::string& component) {
       {"integrator", {{"type", "integrator.symplectic"}, {"cfl", 0.2}}},
       {"components", {{{"type", "fluid.continuity"}}, {{"type", "fluid.momentum"}}}},
       {"output", {{"frame_interval", 0}}},
-      {"run", {{"end_time", 1.0}, {"max_steps", 100}}}};
+      {"run", {{"end_time", 1.0}, {"max_steps", d == 2 ? 100 : 40}}}};
   if (!component.empty()) scene["components"].push_back({{"type", component}});
   // The kernel-gradient correction acts through the stages that ask for it.
   if (component == "correction.kernel_gradient")
@@ -61,7 +62,7 @@ TEST_P(MomentumConservation, EveryForceComponentConservesMomentum) {
   const int d = GetParam();
   for (const auto& component : force_components()) {
     // Given the disordered periodic box with the component switched on,
-    // When it runs 100 steps,
+    // When it runs 100 steps (40 in 3D, where a step costs 30 times more),
     const auto s = test::run_to_snapshot(periodic_scene(d, component));
     // Then P = M g t to round-off (the start is at rest), while the flow is not small.
     double P[3] = {0, 0, 0}, M = 0, scale = 0;

@@ -15,6 +15,8 @@ struct StillWater3DCase {
   // Repulsive walls: walls outside the SPH sums, and the fluid box inset by this much from
   // the walls (m); L2 and speed are then reported, not asserted.
   double repulsive_inset = -1;
+  // Dual time stepping (advection CFL 0.25, the list kept over the acoustic sub-steps).
+  bool dual = false;
 };
 
 class StillWater3D : public ::testing::TestWithParam<StillWater3DCase> {};
@@ -36,8 +38,13 @@ TEST_P(StillWater3D, HydrostaticAtRestAfterTwoSeconds) {
   // When it runs for 2 s of physical time,
   // (faster than the shipped scene: the fluid terms in one pass, fluid.wcsph, the same
   // rates to round-off; and kick-drift-kick velocity Verlet at the scene's CFL 0.2, one
-  // rate evaluation a step against the symplectic scheme's two)
+  // rate evaluation a step against the symplectic scheme's two; with dual time stepping
+  // where the figures stay: measured 2026-12-16 without and with it, L2 and max speed,
+  // dummy 0.0189 / 0.00096 and 0.0188 / 0.00103, dynamic 0.0174 / 0.00098 both, ghost
+  // 0.0116 / 0.00049 and 0.0122 / 0.00051; it does not pay for semi-analytic walls, and
+  // repulsive walls throw the surface out of the tank with it (L2 91 %))
   json["integrator"] = {{"type", "integrator.velocity_verlet"}, {"predict", true}, {"cfl", 0.2}};
+  if (c.dual) json["integrator"]["advection_cfl"] = 0.25;
   const auto s = test::run_to_snapshot(test::fused_fluid_terms(json));
   // Then the pressure is hydrostatic (relative L2 against rho g (H - z) at most 2 %), the
   // largest speed is below 1 % of sqrt(g H) and no particle came closer than dp/4 to a wall.
@@ -74,9 +81,9 @@ TEST_P(StillWater3D, HydrostaticAtRestAfterTwoSeconds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(WallMethods, StillWater3D,
-                         ::testing::Values(StillWater3DCase{"boundary.dummy", false},
-                                           StillWater3DCase{"boundary.dynamic", false},
-                                           StillWater3DCase{"boundary.ghost", true},
+                         ::testing::Values(StillWater3DCase{"boundary.dummy", false, -1, true},
+                                           StillWater3DCase{"boundary.dynamic", false, -1, true},
+                                           StillWater3DCase{"boundary.ghost", true, -1, true},
                                            StillWater3DCase{"boundary.semi_analytic", true},
                                            // From the hydrostatic start at dp/2 from the
                                            // walls repulsive walls throw the surface out

@@ -12,13 +12,14 @@ namespace {
 struct StillWaterCase {
   const char* scene;
   const char* wall_method;
-  double max_pressure_l2;      // relative L2 of p against rho g (H - z)
-  double max_speed_fraction;   // of sqrt(g H)
-  double min_wall_distance;    // in dp, from the inner wall faces
-  bool surface_walls = false;  // one marker layer (repulsive Kos, ghost, semi-analytic)
-  const char* form = nullptr;  // "form" of the wall component, if not the default
-  bool shepard = false;        // the Shepard density filter instead of density diffusion
-  bool corrected = false;      // continuity with the kernel-gradient correction
+  double max_pressure_l2;           // relative L2 of p against rho g (H - z)
+  double max_speed_fraction;        // of sqrt(g H)
+  double min_wall_distance;         // in dp, from the inner wall faces
+  bool surface_walls = false;       // one marker layer (repulsive Kos, ghost, semi-analytic)
+  const char* form = nullptr;       // "form" of the wall component, if not the default
+  bool shepard = false;             // the Shepard density filter instead of density diffusion
+  bool corrected = false;           // continuity with the kernel-gradient correction
+  bool shipped_integrator = false;  // the scene's symplectic scheme, not velocity Verlet
 };
 
 class StillWater2D : public ::testing::TestWithParam<StillWaterCase> {};
@@ -40,7 +41,15 @@ TEST_P(StillWater2D, HydrostaticAtRestAfterTwoSeconds) {
     json["geometry"][1]["layers"] = 1;  // wall particles only mark the tank
   }
   // When it runs for 2 s of physical time,
-  const auto s = test::run_to_snapshot(json);
+  // Run faster than the shipped scene: velocity Verlet at the scene's CFL 0.2 (one rate
+  // evaluation a step, against two of the symplectic scheme) and, where the terms are the
+  // plain ones, fluid.wcsph (the same rates to round-off). Measured (2026-12-16), pressure
+  // L2 and max speed as with the shipped scheme to the printed digits for dummy, polyline,
+  // ghost, semi-analytic and dynamic walls; repulsive 0.1216 / 0.259 against 0.1176 / 0.277,
+  // Kos 0.2903 / 0.279 against 0.2917 / 0.282.
+  if (!c.shipped_integrator)
+    json["integrator"] = {{"type", "integrator.velocity_verlet"}, {"predict", true}, {"cfl", 0.2}};
+  const auto s = test::run_to_snapshot(c.corrected ? json : test::fused_fluid_terms(json));
   // Then the pressure is hydrostatic, the fluid is at rest and no particle crossed a wall.
   const double H = 0.5, W = 1.0, g = 9.81, rho0 = 1000, dp = 0.02;
   double err2 = 0, ref2 = 0, umax = 0, dmin = INFINITY;
@@ -86,6 +95,11 @@ INSTANTIATE_TEST_SUITE_P(
         // density diffusion: measured L2 2.68 % (without either 5.6 %, with the Fourtakas
         // diffusion 1.07 %); the bound states that.
         StillWaterCase{"still_water2d.json", "boundary.dummy", 0.03, 0.01, 0.25, false, nullptr,
+                       true, false, true},
+        // The same with velocity Verlet, whose one evaluation is at the step's end: the
+        // filtered density must survive the step's second half kick (it did not before
+        // 2026-12-16: L2 83.7 %). Measured L2 3.58 %, speed 0.0024 sqrt(gH).
+        StillWaterCase{"still_water2d.json", "boundary.dummy", 0.04, 0.01, 0.25, false, nullptr,
                        true},
         // Dummy walls with the corrected kernel gradient in continuity
         // (correction.kernel_gradient): the same bounds as without it. Measured: L2 1.09 %,
@@ -101,6 +115,7 @@ INSTANTIATE_TEST_SUITE_P(
              (s.find("polyline") != std::string::npos ? "_polyline" : "") +
              (info.param.form ? std::string("_") + info.param.form : std::string()) +
              (info.param.shepard ? "_shepard" : "") +
+             (info.param.shepard && !info.param.shipped_integrator ? "_velocity_verlet" : "") +
              (info.param.corrected ? "_corrected_continuity" : "");
     });
 
