@@ -242,7 +242,17 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
       pvd = std::make_unique<PvdCollection>((fs::path(out) / "particles.pvd").string());
   }
   double output_seconds = 0;
+  // Probe rows reach the disk at every frame (before it, so that a frame on disk means its
+  // rows are too) and at least every kProbeFlushSeconds of wall time: a running gauge can
+  // be watched, and a crash loses only the rows since the last flush.
+  constexpr double kProbeFlushSeconds = 2.0;
+  auto last_probe_flush = Clock::now();
+  auto flush_probes = [&]() {
+    for (auto& f : probe_files_) f->flush();
+    last_probe_flush = Clock::now();
+  };
   auto write_frame = [&]() {
+    flush_probes();
     if (!pvd) return;
     const auto t0 = Clock::now();
     char name[64];
@@ -326,6 +336,8 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
       if (frame_interval_ > 0 && time_ >= next_frame * (1 - 1e-9)) {
         write_frame();
         while (next_frame <= time_ * (1 + 1e-9)) next_frame += frame_interval_;
+      } else if (seconds_since(last_probe_flush) >= kProbeFlushSeconds) {
+        flush_probes();
       }
       if (options.progress && seconds_since(last_progress) >= progress_interval_) {
         const double el = seconds_since(last_progress);
@@ -341,7 +353,7 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
     fail(std::current_exception());
   }
   s.wall_seconds = seconds_since(wall0);
-  for (auto& f : probe_files_) f->flush();
+  flush_probes();
   s.steps = step_;
   s.end_time = time_;
   s.particles = particles_.size();

@@ -60,5 +60,5 @@ FLUMEN_PLUGIN(flumen_example_kinetic_energy_probe, registry) {
        "definition of kinetic energy",
        "K = sum_fluid m_i |u_i|^2 / 2; u_max = max_fluid |u_i|",
        {text("name", "kinetic_energy", "probe name: writes probes/<name>.csv"),
-        number("interval", 0.01, "s", "simulated time between samples", 0, 1e9)}});
+        number("interval", 0.01, "s", "simulated time between samples (0: every step)", 0, 1e9)}});
 }

@@ -95,7 +95,7 @@ void register_conservation(Registry& registry) {
        "M = sum m_i,  P = sum m_i u_i,  E = sum m_i (|u_i|^2/2 - g . x_i + e(rho_i)),\n"
        "e(rho) = int_rho0^rho p/rho'^2 drho',  max |rho_i/rho0 - 1|,  min/max of x_i",
        {text("name", "conservation", "probe name: writes probes/<name>.csv"),
-        number("interval", 0.01, "s", "simulated time between samples", 0, 1e9)}});
+        number("interval", 0.01, "s", "simulated time between samples (0: every step)", 0, 1e9)}});
 }
 
 }  // namespace probes

@@ -240,7 +240,7 @@ FLUMEN_PLUGIN(flumen_probes, registry) {
        "Koshizuka & Oka (1996); Martin & Moyce (1952)",
        "x_front = max over fluid particles of (x_i[axis] - origin) + dp/2",
        {text("name", "front", "probe name: writes probes/<name>.csv"),
-        number("interval", 0.001, "s", "simulated time between samples", 0, 1e9),
+        number("interval", 0.001, "s", "simulated time between samples (0: every step)", 0, 1e9),
         number("origin", 0, "m",
                "coordinate the front is measured from (inner face of the back wall)"),
         choice("axis", "x", {"x", "y", "z"}, "axis along which the front advances")}});
@@ -258,7 +258,7 @@ FLUMEN_PLUGIN(flumen_probes, registry) {
         text("object", "",
              "geometry object the sensor is fixed to: it moves with the object's pose and "
              "its place is written as columns x, y (, z) (default: fixed in space)"),
-        number("interval", 0.001, "s", "simulated time between samples", 0, 1e9),
+        number("interval", 0.001, "s", "simulated time between samples (0: every step)", 0, 1e9),
         number("min_kernel_sum", 0.1, "-", "below this kernel sum the point is dry and reads 0", 0,
                1)}});
   registry.add_component<WallForceProbe>(
@@ -274,7 +274,7 @@ FLUMEN_PLUGIN(flumen_probes, registry) {
                "(2D) or tx, ty, tz (3D), N m per metre of span in 2D, then the point cx, cy (, "
                "cz)"),
         text("name", "", "probe name: writes probes/<name>.csv (default: force_<object>)"),
-        number("interval", 0.001, "s", "simulated time between samples", 0, 1e9)}});
+        number("interval", 0.001, "s", "simulated time between samples (0: every step)", 0, 1e9)}});
   probes::register_conservation(registry);
   probes::register_hydrostatic(registry);
 }

@@ -115,6 +115,58 @@ TEST(CliCommands, PlanListsExactlyTheNamedComponentsInOrder) {
       << r5.output;
 }
 
+// A probe interval of 0 (the schema's lower bound) samples at every step; it used to loop
+// for ever inside the probe's clock (issue 13).
+TEST(CliCommands, ProbeIntervalZeroSamplesEveryStep) {
+  test::TempDir out;
+  const auto r = run_flumen("run " + kScene + " --out " + out.path().string() +
+                            " --set run.max_steps=20 --set output.frame_interval=0" +
+                            " --set probes.0.interval=0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream front(out.file("probes/front.csv"));
+  std::string line;
+  std::size_t rows = 0;
+  while (std::getline(front, line))
+    if (!line.empty() && line[0] != '#' && line[0] != 't') ++rows;
+  EXPECT_EQ(rows, 21u) << "t = 0 and each of the 20 steps";
+}
+
+// Probe rows reach the disk at every frame, before the frame: a run killed (SIGKILL) once
+// its third frame exists has the probe's rows of every step up to that frame (issue 13).
+TEST(CliCommands, ProbeRowsSurviveAKillAfterAFrame) {
+  test::TempDir out;
+  const double frame_interval = 0.005;
+  const std::string cmd = std::string("FLUMEN_PLUGIN_PATH= ") + FLUMEN_BINARY + " run " + kScene +
+                          " --out " + out.path().string() +
+                          " --set output.frame_interval=0.005 --set probes.0.interval=0" +
+                          " --log-level warn >/dev/null 2>&1 & pid=$!; n=0; while [ ! -e " +
+                          out.file("frames/frame_000003.vtp") +
+                          " ] && kill -0 $pid 2>/dev/null && [ $n -lt 12000 ]; do sleep 0.01;" +
+                          " n=$((n+1)); done; kill -9 $pid";  // at most about 2 minutes
+  ASSERT_EQ(std::system(("sh -c '" + cmd + "'").c_str()), 0);
+  ASSERT_TRUE(std::filesystem::exists(out.file("frames/frame_000003.vtp")))
+      << "the run ended before its third frame";
+  const std::string text = test::read_text(out.file("probes/front.csv"));
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  // The kill may cut a row written after the last flush: a last line without its newline.
+  if (!text.empty() && text.back() != '\n') lines.pop_back();
+  ASSERT_FALSE(lines.empty());
+  ASSERT_EQ(lines[0], "t,x_front");
+  double t_last = -1;
+  std::size_t rows = 0;
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    const auto comma = lines[k].find(',');
+    ASSERT_NE(comma, std::string::npos) << "row " << k << ": " << lines[k];
+    const double t = std::stod(lines[k].substr(0, comma));
+    EXPECT_GT(t, t_last) << "row " << k;
+    t_last = t;
+    ++rows;
+  }
+  EXPECT_GE(t_last, 3 * frame_interval * (1 - 1e-9)) << rows << " rows";
+}
+
 TEST(CliCommands, RunWritesFramesCollectionProbesAndSummary) {
   test::TempDir out;
   const auto r = run_flumen("run " + kScene + " --out " + out.path().string() +

@@ -4,10 +4,12 @@
 namespace flumen {
 
 // Decides when a probe samples: at t = 0 and then every `interval` of simulated time
-// (a sample is due at the first step at or after each multiple of the interval).
+// (a sample is due at the first step at or after each multiple of the interval);
+// interval 0 (or less) samples at every step.
 struct SampleClock {
   double interval = 0, next = 0;
   bool due(double t) {
+    if (!(interval > 0)) return true;  // every step; the loop below would never end
     if (t < next * (1 - 1e-9)) return false;
     next += interval;
     while (next <= t) next += interval;
