@@ -25,8 +25,6 @@ function(flumen_test name label cost)
   else()
     target_precompile_headers(${name} REUSE_FROM unit_tests)
   endif()
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/test_threads.cpp
-                              PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_dependencies(${name} flumen flumen_kernels flumen_eos flumen_fluid flumen_viscosity
                    flumen_boundaries flumen_integrators flumen_probes flumen_diffusion flumen_motions
@@ -35,6 +33,9 @@ function(flumen_test name label cost)
     PROPERTIES LABELS ${label} TIMEOUT 1500 COST ${cost}
     ENVIRONMENT "FLUMEN_PLUGIN_PATH=;GTEST_COLOR=no;FLUMEN_TEST_THREADS=1")
 endfunction()
+
+# test_threads.cpp (in every test program) needs none of the precompiled headers.
+set_source_files_properties(test_threads.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
 # Plugins used only by tests: a wrong ABI number, and a manifest whose library is missing.
 add_library(flumen_test_wrong_abi MODULE plugins/wrong_abi_plugin.cpp)

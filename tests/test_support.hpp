@@ -95,6 +95,12 @@ inline nlohmann::json shipped_scene(const std::string& name) {
   return json;
 }
 
+// The regression tests' faster scheme: kick-drift-kick velocity Verlet with the rates at
+// the predicted end-of-step state, one rate evaluation a step, at Courant number cfl.
+inline nlohmann::json predicted_velocity_verlet(double cfl) {
+  return {{"type", "integrator.velocity_verlet"}, {"predict", true}, {"cfl", cfl}};
+}
+
 // The scene with fluid.continuity, fluid.momentum, viscosity.artificial and
 // diffusion.density replaced by one fluid.wcsph with the same options, first in the
 // list. The rates are the same to round-off (FusedFluidPass), so a test that asserts

@@ -98,7 +98,7 @@ TEST_P(DamBreakFront, SurgeFrontAgainstKoshizukaOka) {
   // pass (fluid.wcsph, the same rates to round-off). Measured (2026-12-16), front error
   // with the shipped scheme and with this one: dummy 4.61 % and 4.62 %, repulsive 10.60 %
   // both, ghost 8.08 % and 8.24 %, semi-analytic 1.51 % and 1.55 %.
-  json["integrator"] = {{"type", "integrator.velocity_verlet"}, {"predict", true}, {"cfl", 0.2}};
+  json["integrator"] = test::predicted_velocity_verlet(0.2);
   const test::SceneFile scene(test::fused_fluid_terms(json));
   PluginCatalog catalog({FLUMEN_PLUGIN_BUILD_DIR});
   auto sim = Simulation::create(load_scene(scene.path), catalog);

@@ -74,7 +74,7 @@ TEST_P(DamBreakBuchner, PressureAtP1) {
   // ghost walls keep the symplectic scheme: with velocity Verlet their impulse fell to
   // -45.3 %, past its bound of 45 % (the other methods stay within theirs, 2026-12-16),
   if (std::string(c.wall_method) != "boundary.ghost")
-    json["integrator"] = {{"type", "integrator.velocity_verlet"}, {"predict", true}, {"cfl", 0.2}};
+    json["integrator"] = test::predicted_velocity_verlet(0.2);
   const test::SceneFile scene(test::fused_fluid_terms(json));
   PluginCatalog catalog({FLUMEN_PLUGIN_BUILD_DIR});
   auto sim = Simulation::create(load_scene(scene.path), catalog);

@@ -43,7 +43,7 @@ TEST_P(StillWater3D, HydrostaticAtRestAfterTwoSeconds) {
   // dummy 0.0189 / 0.00096 and 0.0188 / 0.00103, dynamic 0.0174 / 0.00098 both, ghost
   // 0.0116 / 0.00049 and 0.0122 / 0.00051; it does not pay for semi-analytic walls, and
   // repulsive walls throw the surface out of the tank with it (L2 91 %))
-  json["integrator"] = {{"type", "integrator.velocity_verlet"}, {"predict", true}, {"cfl", 0.2}};
+  json["integrator"] = test::predicted_velocity_verlet(0.2);
   if (c.dual) json["integrator"]["advection_cfl"] = 0.25;
   const auto s = test::run_to_snapshot(test::fused_fluid_terms(json));
   // Then the pressure is hydrostatic (relative L2 against rho g (H - z) at most 2 %), the

@@ -47,8 +47,7 @@ TEST_P(StillWater2D, HydrostaticAtRestAfterTwoSeconds) {
   // L2 and max speed as with the shipped scheme to the printed digits for dummy, polyline,
   // ghost, semi-analytic and dynamic walls; repulsive 0.1216 / 0.259 against 0.1176 / 0.277,
   // Kos 0.2903 / 0.279 against 0.2917 / 0.282.
-  if (!c.shipped_integrator)
-    json["integrator"] = {{"type", "integrator.velocity_verlet"}, {"predict", true}, {"cfl", 0.2}};
+  if (!c.shipped_integrator) json["integrator"] = test::predicted_velocity_verlet(0.2);
   const auto s = test::run_to_snapshot(c.corrected ? json : test::fused_fluid_terms(json));
   // Then the pressure is hydrostatic, the fluid is at rest and no particle crossed a wall.
   const double H = 0.5, W = 1.0, g = 9.81, rho0 = 1000, dp = 0.02;

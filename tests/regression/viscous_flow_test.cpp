@@ -81,7 +81,7 @@ double relative_l2(const FlowCase& c, double dp, double t) {  // t: the end time
   // evaluation a step, against two of the symplectic scheme; the viscous limit binds).
   // Measured at L/40, t = 0.0225, 0.1125, 1: Poiseuille 0.0049, 0.0055, 0.0115 both ways;
   // Couette 0.0057, 0.0054, 0.0005 against 0.0049, 0.0052, 0.0005 (2026-12-16).
-  json["integrator"] = {{"type", "integrator.velocity_verlet"}, {"predict", true}, {"cfl", 0.5}};
+  json["integrator"] = test::predicted_velocity_verlet(0.5);
   const auto s = test::run_to_snapshot(json);
   // The run ends at the first step at or after t: compare with the exact profile then.
   EXPECT_NEAR(s.time, t, 0.01 * t);
