@@ -36,6 +36,8 @@ commands:
 common options:
   --plugin-path DIR   also search DIR for plugins (repeatable; FLUMEN_PLUGIN_PATH works too)
   --set path=value    override a scene value, e.g. --set discretisation.spacing=0.002
+  --max-particles N   refuse a scene whose geometry makes more than about N particles
+                      (default: as many as the available memory holds; run, plan, bench)
   --version, --help
 )";
 
@@ -44,6 +46,7 @@ struct Options {
   std::vector<std::string> sets, plugin_paths;
   int threads = 0, jobs = 0;
   long steps = 200;
+  double max_particles = 0;
   bool no_plots = false;
 };
 
@@ -140,7 +143,7 @@ int cmd_describe(const Options& o) {
 int cmd_plan(const Options& o) {
   const Scene scene = load_scene(o.target, o.sets);
   PluginCatalog catalog(plugin_search_path(o.plugin_paths));
-  const auto sim = Simulation::create(scene, catalog);
+  const auto sim = Simulation::create(scene, catalog, {.max_particles = o.max_particles});
   const Plan p = sim->plan();
   std::printf("scene %s: valid, %dD, %zu fluid and %zu wall particles\n", scene.file.c_str(),
               scene.dimension, p.fluid_particles, p.wall_particles);
@@ -174,7 +177,7 @@ int cmd_plan(const Options& o) {
 std::unique_ptr<Simulation> make_simulation(const Options& o) {
   const Scene scene = load_scene(o.target, o.sets);
   PluginCatalog catalog(plugin_search_path(o.plugin_paths));
-  return Simulation::create(scene, catalog);
+  return Simulation::create(scene, catalog, {.max_particles = o.max_particles});
 }
 
 int cmd_run(const Options& o) {
@@ -255,7 +258,8 @@ int main(int argc, char** argv) {
       "plugin-path", po::value(&o.plugin_paths)->composing(), "")("steps", po::value(&o.steps), "")(
       "output,o", po::value(&o.output_file), "")("command", po::value(&o.command), "")(
       "target", po::value(&o.target), "")("jobs", po::value(&o.jobs), "")(
-      "no-plots", po::bool_switch(&o.no_plots), "");
+      "no-plots", po::bool_switch(&o.no_plots), "")("max-particles", po::value(&o.max_particles),
+                                                     "");
   po::positional_options_description pos;
   pos.add("command", 1).add("target", 1);
   try {
@@ -288,6 +292,8 @@ int main(int argc, char** argv) {
     const bool needs_target = o.command != "plugins";
     if (needs_target && o.target.empty())
       throw InputError("'" + o.command + "' needs an argument; see flumen --help");
+    if (!(o.max_particles >= 0))
+      throw InputError("--max-particles: must be >= 0 (0: the limit of the available memory)");
     if (o.threads < 0)
       throw InputError("--threads " + std::to_string(o.threads) + ": must be >= 0");
     if (!o.output_file.empty() && o.command != "manifest")

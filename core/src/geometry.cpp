@@ -145,6 +145,41 @@ double fluid_height(const std::vector<GeometryObject>& objects, int dimension) {
   return hi - lo;
 }
 
+double estimate_particle_count(const std::vector<GeometryObject>& objects, double dp,
+                               int dim, int default_layers) {
+  double total = 0;
+  for (const auto& o : objects) {
+    const double layers = o.params.has("layers") && o.params.integer("layers") > 0
+                              ? double(o.params.integer("layers"))
+                              : double(default_layers);
+    double inner = 1, outer = 1;  // lattice points of the box, and of the box with its layers
+    for (int d = 0; d < dim; ++d) {
+      const double n = std::max(1.0, std::round((o.hi[d] - o.lo[d]) / dp));
+      inner *= n;
+      outer *= n + 2 * layers;
+    }
+    if (o.fluid || o.type == "wall_block") {
+      total += inner;
+    } else if (o.type == "wall_box") {
+      total += outer - inner;
+    } else if (o.type == "wall_polyline") {
+      const auto& xy = o.params.vector("points");
+      double length = 0;
+      for (std::size_t k = 2; k + 1 < xy.size(); k += 2)
+        length += std::hypot(xy[k] - xy[k - 2], xy[k + 1] - xy[k - 1]);
+      if (o.params.boolean("closed") && xy.size() >= 4)
+        length += std::hypot(xy[0] - xy[xy.size() - 2], xy[1] - xy[xy.size() - 1]);
+      // A band of `layers` along the length, and a square of them at every joint.
+      total += length / dp * (layers + 1) + double(xy.size() / 2) * (2 * layers + 1) * (2 * layers + 1);
+    } else if (o.type == "wall_mesh") {
+      double area = 0;
+      for (const auto& t : o.mesh) area += t.area();
+      total += 2 * area / (dp * dp) * (layers + 1);
+    }
+  }
+  return total;
+}
+
 template <int D>
 void build_particles(const std::vector<GeometryObject>& objects, const SceneConstants& c,
                      const EquationOfState& eos, int default_layers, ParticleStore<D>& p) {

@@ -31,6 +31,13 @@ std::vector<GeometryObject> parse_geometry(const Scene& scene);
 // Largest water depth (top minus bottom of the fluid objects, along the up axis).
 double fluid_height(const std::vector<GeometryObject>& objects, int dimension);
 
+// An estimate of the particles build_particles will make, from the objects alone (no
+// particle is made): the lattice points of each fluid or block bounding box, the wall
+// layers around each box, along each polyline and over each mesh's area. It errs high
+// (bounding boxes), so that a guard on it refuses before memory runs out.
+double estimate_particle_count(const std::vector<GeometryObject>& objects, double spacing,
+                               int dimension, int default_layers);
+
 // Creates the particles: fluid on the lattice (i + 1/2) dp of each object's bounding
 // box, kept where inside the object, with hydrostatic density rho(z) = EOS^-1(rho0 |g|
 // (top - z)) when asked; walls in `layers` layers at (k + 1/2) dp behind their fluid-side

@@ -3,6 +3,7 @@
 
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
+#include <unistd.h>
 #include <tbb/parallel_reduce.h>
 
 #include <chrono>
@@ -28,6 +29,44 @@
 namespace flumen {
 
 using nlohmann::json;
+
+namespace {
+
+// Bytes of physical memory available now (MemAvailable of /proc/meminfo; all of it
+// where that cannot be read).
+double available_memory() {
+  std::ifstream f("/proc/meminfo");
+  std::string key;
+  double kib = 0;
+  while (f >> key >> kib) {
+    if (key == "MemAvailable:") return kib * 1024;
+    f.ignore(256, '\n');
+  }
+  return double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+}
+
+// Refuses a scene whose estimated particles exceed the limit (the default: what the
+// available memory holds), before any particle is made.
+void check_particle_estimate(const std::string& file, double estimate, double max_particles,
+                             int dimension) {
+  const double per = dimension == 2 ? kBytesPerParticle2D : kBytesPerParticle3D;
+  const bool by_memory = !(max_particles > 0);
+  const double limit = by_memory ? available_memory() / per : max_particles;
+  if (estimate <= limit) return;
+  std::ostringstream os;
+  os.precision(3);
+  os << "the geometry makes about " << estimate << " particles (" << estimate * per / 1e9
+     << " GB at " << per << " B each), more than ";
+  if (by_memory)
+    os << "the " << limit << " that the available memory (" << available_memory() / 1e9
+       << " GB) holds";
+  else
+    os << "--max-particles " << limit;
+  os << "; coarsen discretisation.spacing or raise the limit with --max-particles N";
+  throw InputError(scene_error(file, "/discretisation/spacing", os.str()));
+}
+
+}  // namespace
 
 template <int D>
 class SimulationImpl<D>::Setup final : public SetupContext<D> {
@@ -130,7 +169,8 @@ const RegistryEntry& SimulationImpl<D>::load(const ResolvedComponent& c,
 }
 
 template <int D>
-SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catalog)
+SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catalog,
+                                  const CreateOptions& options)
     : scene_(scene) {
   const auto& r = scene_.root;
   const std::string& file = scene_.file;
@@ -205,6 +245,8 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
 
   const int layers =
       static_cast<int>(std::ceil(constants_.support_radius / constants_.spacing - 1e-9));
+  check_particle_estimate(file, estimate_particle_count(geometry, constants_.spacing, D, layers),
+                          options.max_particles, D);
   build_particles<D>(geometry, constants_, *eos_, layers, particles_);
   wall_surfaces_ = build_wall_surfaces<D>(geometry, constants_.spacing);
   initialise_objects();
@@ -380,9 +422,10 @@ Plan SimulationImpl<D>::plan() const {
 template class SimulationImpl<2>;
 template class SimulationImpl<3>;
 
-std::unique_ptr<Simulation> Simulation::create(const Scene& scene, const PluginCatalog& catalog) {
-  if (scene.dimension == 2) return std::make_unique<SimulationImpl<2>>(scene, catalog);
-  return std::make_unique<SimulationImpl<3>>(scene, catalog);
+std::unique_ptr<Simulation> Simulation::create(const Scene& scene, const PluginCatalog& catalog,
+                                               const CreateOptions& options) {
+  if (scene.dimension == 2) return std::make_unique<SimulationImpl<2>>(scene, catalog, options);
+  return std::make_unique<SimulationImpl<3>>(scene, catalog, options);
 }
 
 }  // namespace flumen

@@ -25,7 +25,7 @@ namespace flumen {
 template <int D>
 class SimulationImpl final : public Simulation {
  public:
-  SimulationImpl(const Scene& scene, const PluginCatalog& catalog);
+  SimulationImpl(const Scene& scene, const PluginCatalog& catalog, const CreateOptions& options);
   Plan plan() const override;
   RunSummary run(const RunOptions& options) override;
   std::uint64_t state_hash() const override { return flumen::state_hash(particles_); }

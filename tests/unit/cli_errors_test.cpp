@@ -89,6 +89,19 @@ TEST(CliErrors, MissingSceneFile) {
                "/nonexistent/scene.json: cannot open scene file");
 }
 
+// Issue 13: a spacing that would make 4e12 particles is refused before any is made (it
+// ran for ever), with the estimate; --max-particles sets the limit. The dam break makes
+// 4 658 particles; its geometry's estimate (bounding boxes) is 5 160, within 11 %.
+TEST(CliErrors, TooManyParticlesAreRefusedBeforeAnyIsMade) {
+  const std::string scene = std::string(FLUMEN_SOURCE_DIR) + "/configs/dambreak2d.json";
+  expect_error(run_flumen("plan " + scene + " --set discretisation.spacing=1e-7"),
+               "/discretisation/spacing: the geometry makes about 4.26e+12 particles");
+  expect_error(run_flumen("run " + scene + " --max-particles 5000"),
+               "about 5.16e+03 particles (0.00516 GB at 1e+03 B each), more than --max-particles");
+  EXPECT_EQ(run_flumen("plan " + scene + " --max-particles 5200").exit_code, 0);
+  expect_error(run_flumen("plan " + scene + " --max-particles -1"), "--max-particles: must be >= 0");
+}
+
 TEST(CliErrors, WrongKindOfComponentInASection) {
   auto s = test::dambreak_scene();
   s["kernel"]["type"] = "eos.tait";

@@ -29,6 +29,17 @@ struct Plan {
   bool wall_particles_in_sums = true, viscous_wall_particles = true;
 };
 
+// What a simulation may make when it is created.
+struct CreateOptions {
+  // The most particles (fluid + wall) the scene may make, checked against an estimate
+  // from the geometry before any particle is made; 0: the default, the physical memory
+  // available now over a measured figure of bytes per particle (kBytesPerParticle).
+  double max_particles = 0;
+};
+// Peak memory of a run per particle (B), as `flumen bench` measures it (docs/performance.md,
+// "Scaling": 695-774 B in 2D, 1 583-1 800 B in 3D), rounded up: the default limit uses it.
+inline constexpr double kBytesPerParticle2D = 1000, kBytesPerParticle3D = 2400;
+
 struct RunOptions {
   std::string out_dir;       // empty: results/<scene name>
   bool write_output = true;  // frames, probes, summary
@@ -81,7 +92,9 @@ class Simulation {
   virtual ~Simulation() = default;
   // Validates the whole scene, loads the libraries its components need, builds the
   // particles and the plan. Writes nothing to disk; throws InputError.
-  static std::unique_ptr<Simulation> create(const Scene& scene, const PluginCatalog& catalog);
+  // Refuses (InputError) a scene whose estimated particle count exceeds the limit.
+  static std::unique_ptr<Simulation> create(const Scene& scene, const PluginCatalog& catalog,
+                                            const CreateOptions& options = {});
 
   virtual Plan plan() const = 0;
   // Runs to the end time. On a guard failure: writes what was good, then throws
