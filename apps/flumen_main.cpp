@@ -3,12 +3,15 @@
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 
+#include <atomic>
 #include <boost/program_options.hpp>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "flumen/error.hpp"
 #include "flumen/plugin_catalog.hpp"
@@ -24,7 +27,9 @@ namespace {
 const char* kUsage = R"(usage: flumen COMMAND [ARGS] [OPTIONS]
 
 commands:
-  run SCENE        run a scene (--out DIR, --threads N, --set path=value, --log-level L)
+  run SCENE        run a scene (--out DIR, --threads N, --set path=value, --log-level L,
+                   --checkpoint-interval S, --checkpoint-wall-interval S)
+  resume DIR       continue the run whose folder DIR holds a checkpoint (--threads N)
   plan SCENE       validate a scene; print the libraries it loads and its ordered stages
   plugins          list the components found in plugin manifests (loads no code)
   describe NAME    print a component's parameters ('all': every component, as markdown)
@@ -32,6 +37,11 @@ commands:
   study STUDY      run a study (a grid of scene variants, resumable): study.csv, study.md and
                    plots of error against cost (--jobs N runs at a time, --no-plots)
   manifest LIB     write the manifest of a plugin library (-o FILE); used by the build
+
+checkpoints (run, resume; DIR/checkpoint.bin, replaced atomically):
+  --checkpoint-interval S       every S seconds of simulated time
+  --checkpoint-wall-interval S  every S seconds of wall-clock time
+  SIGINT or SIGTERM stops a run at the end of its step with a checkpoint (exit 130, 143)
 
 common options:
   --plugin-path DIR   also search DIR for plugins (repeatable; FLUMEN_PLUGIN_PATH works too)
@@ -47,6 +57,7 @@ struct Options {
   int threads = 0, jobs = 0;
   long steps = 200;
   double max_particles = 0;
+  double checkpoint_interval = -1, checkpoint_wall_interval = -1;  // < 0: not given
   bool no_plots = false;
 };
 
@@ -180,18 +191,94 @@ std::unique_ptr<Simulation> make_simulation(const Options& o) {
   return Simulation::create(scene, catalog, {.max_particles = o.max_particles});
 }
 
-int cmd_run(const Options& o) {
-  auto sim = make_simulation(o);
+// The signal that asked the run to stop (SIGINT, SIGTERM), 0 while none has. A second
+// signal ends the process at once (the handler puts the default action back).
+std::atomic<int> stop_signal{0};
+extern "C" void on_stop_signal(int signal) {
+  stop_signal.store(signal);
+  std::signal(signal, SIG_DFL);
+}
+
+void stop_on_signals() {
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+std::string absolute(const std::string& path) {
+  return std::filesystem::absolute(path).lexically_normal().string();
+}
+
+// Runs (or continues, when `checkpoint` is given) and reports; exit 0, or 128 + the
+// signal that interrupted it.
+int run_and_report(Simulation& sim, const Options& o, RunOptions ro,
+                   const std::string& checkpoint = "") {
   const auto threads = limit_threads(o.threads);
-  RunOptions ro;
-  ro.out_dir = o.out;
-  const RunSummary s = sim->run(ro);
+  if (!checkpoint.empty()) sim.restore(checkpoint);
+  stop_on_signals();
+  ro.stop = &stop_signal;
+  const RunSummary s = sim.run(ro);
+  if (s.status == "interrupted") {
+    std::fprintf(stderr,
+                 "flumen: interrupted by %s at step %ld (t = %.6g s): checkpoint %s; continue "
+                 "with: flumen resume %s\n",
+                 s.stop_signal == SIGINT ? "SIGINT" : "SIGTERM", s.steps, s.end_time,
+                 s.checkpoint.c_str(), s.out_dir.c_str());
+    return 128 + s.stop_signal;
+  }
   spdlog::info(
       "finished: {} steps to t = {:.5f} s in {:.2f} s ({:.3e} particle-steps/s), state_hash "
       "{:016x}",
       s.steps, s.end_time, s.wall_seconds, s.particle_steps_per_second, s.state_hash);
   std::printf("output written to %s\n", s.out_dir.c_str());
   return 0;
+}
+
+int cmd_run(const Options& o) {
+  auto sim = make_simulation(o);
+  RunOptions ro;
+  ro.out_dir = o.out.empty() ? "results/" + load_scene(o.target, o.sets).name : o.out;
+  ro.checkpoint_interval = std::max(0.0, o.checkpoint_interval);
+  ro.checkpoint_wall_interval = std::max(0.0, o.checkpoint_wall_interval);
+  nlohmann::json inv = {{"scene", absolute(o.target)},
+                        {"sets", o.sets},
+                        {"plugin_paths", nlohmann::json::array()},
+                        {"max_particles", o.max_particles},
+                        {"checkpoint_interval", ro.checkpoint_interval},
+                        {"checkpoint_wall_interval", ro.checkpoint_wall_interval}};
+  for (const auto& p : o.plugin_paths) inv["plugin_paths"].push_back(absolute(p));
+  ro.invocation = inv.dump();
+  return run_and_report(*sim, o, ro);
+}
+
+// flumen resume DIR: the scene, overrides and plugin paths of the run, from its
+// checkpoint; the checkpoint intervals too, unless given again.
+int cmd_resume(const Options& o) {
+  const std::string checkpoint = (std::filesystem::path(o.target) / "checkpoint.bin").string();
+  if (!std::filesystem::exists(checkpoint))
+    throw InputError(checkpoint +
+                     ": no checkpoint (a run writes one with --checkpoint-interval "
+                     "S, --checkpoint-wall-interval S, or when stopped by SIGINT or SIGTERM)");
+  if (!o.sets.empty() || !o.out.empty())
+    throw InputError("resume continues the run as it was: --set and --out are not allowed");
+  const nlohmann::json inv = nlohmann::json::parse(checkpoint_invocation(checkpoint));
+  Options run = o;
+  run.target = inv.at("scene").get<std::string>();
+  run.sets = inv.at("sets").get<std::vector<std::string>>();
+  for (const auto& p : inv.at("plugin_paths")) run.plugin_paths.push_back(p.get<std::string>());
+  if (run.max_particles == 0) run.max_particles = inv.at("max_particles").get<double>();
+  auto sim = make_simulation(run);
+  RunOptions ro;
+  ro.out_dir = o.target;
+  ro.checkpoint_interval = o.checkpoint_interval >= 0 ? o.checkpoint_interval
+                                                      : inv.at("checkpoint_interval").get<double>();
+  ro.checkpoint_wall_interval = o.checkpoint_wall_interval >= 0
+                                    ? o.checkpoint_wall_interval
+                                    : inv.at("checkpoint_wall_interval").get<double>();
+  ro.invocation = inv.dump();
+  return run_and_report(*sim, run, ro, checkpoint);
 }
 
 int cmd_bench(const Options& o) {
@@ -258,8 +345,10 @@ int main(int argc, char** argv) {
       "plugin-path", po::value(&o.plugin_paths)->composing(), "")("steps", po::value(&o.steps), "")(
       "output,o", po::value(&o.output_file), "")("command", po::value(&o.command), "")(
       "target", po::value(&o.target), "")("jobs", po::value(&o.jobs), "")(
-      "no-plots", po::bool_switch(&o.no_plots), "")("max-particles", po::value(&o.max_particles),
-                                                     "");
+      "no-plots", po::bool_switch(&o.no_plots), "")("checkpoint-interval",
+                                                    po::value(&o.checkpoint_interval), "")(
+      "checkpoint-wall-interval", po::value(&o.checkpoint_wall_interval), "")(
+      "max-particles", po::value(&o.max_particles), "");
   po::positional_options_description pos;
   pos.add("command", 1).add("target", 1);
   try {
@@ -300,7 +389,13 @@ int main(int argc, char** argv) {
       throw InputError(
           "--output (-o) names the file of 'manifest'; the folder of a run is "
           "--out DIR");
+    for (const auto& [given, name] :
+         {std::pair{o.checkpoint_interval, "--checkpoint-interval"},
+          std::pair{o.checkpoint_wall_interval, "--checkpoint-wall-interval"}})
+      if (!std::isfinite(given) || (given < 0 && given != -1))
+        throw InputError(std::string(name) + ": must be >= 0 seconds (0: none)");
     if (o.command == "run") return cmd_run(o);
+    if (o.command == "resume") return cmd_resume(o);
     if (o.command == "plan") return cmd_plan(o);
     if (o.command == "plugins") return cmd_plugins(o);
     if (o.command == "describe") return cmd_describe(o);
@@ -315,7 +410,7 @@ int main(int argc, char** argv) {
       return run_study(so);
     }
     throw InputError("unknown command '" + o.command +
-                     "'; commands: run, plan, plugins, describe, bench, study, manifest");
+                     "'; commands: run, resume, plan, plugins, describe, bench, study, manifest");
   } catch (const InputError& e) {
     std::fprintf(stderr, "flumen: error: %s\n", e.what());
     return 2;

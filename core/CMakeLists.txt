@@ -27,7 +27,20 @@ target_link_libraries(flumen_sdk
   PUBLIC Eigen3::Eigen TBB::tbb
   PRIVATE spdlog::spdlog)
 
+# The commit the build is configured from: a checkpoint names it, and another build
+# refuses the checkpoint (docs/reliability.md).
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+                OUTPUT_VARIABLE FLUMEN_SOURCE_ID OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE source_id_result)
+if(NOT source_id_result EQUAL 0 OR FLUMEN_SOURCE_ID STREQUAL "")
+  set(FLUMEN_SOURCE_ID "unknown")
+endif()
+configure_file(src/source_id.cpp.in "${PROJECT_BINARY_DIR}/core/source_id.cpp" @ONLY)
+
 add_library(flumen_core SHARED
+  src/checkpoint.cpp
+  src/checkpoint_file.cpp
+  "${PROJECT_BINARY_DIR}/core/source_id.cpp"
   src/component_blocks.cpp
   src/frame_fields.cpp
   src/geometry.cpp
@@ -48,7 +61,8 @@ add_library(flumen_core SHARED
 add_library(flumen::core ALIAS flumen_core)
 set_target_properties(flumen_core PROPERTIES OUTPUT_NAME flumen_core
                                              VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
-target_include_directories(flumen_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engine>)
+target_include_directories(flumen_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engine>
+                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(flumen_core PRIVATE BOOST_DLL_USE_STD_FS)
 target_compile_options(flumen_core PRIVATE ${FLUMEN_WARNINGS})
 target_link_libraries(flumen_core

@@ -75,8 +75,11 @@ flumen_add_plugin(flumen_test_throwing SOURCES plugins/throwing_plugin.cpp
                   OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_plugins_throwing)
 
 flumen_test(cli_tests unit 2 unit/cli_errors_test.cpp unit/cli_commands_test.cpp unit/geometry_test.cpp
-  unit/plugin_errors_test.cpp unit/output_fields_test.cpp unit/instances_test.cpp)
+  unit/plugin_errors_test.cpp unit/output_fields_test.cpp unit/instances_test.cpp
+  unit/checkpoint_test.cpp)
 add_dependencies(cli_tests flumen_test_wrong_abi flumen_test_throwing)
+# The checkpoint test rewrites checkpoint headers with the core's own reader and writer.
+target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 # The planner's header is the core's own (not installed): the unit test reaches into core/src.
 target_include_directories(unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 flumen_test(regression_tests regression 50 regression/dambreak2d_test.cpp regression/still_water_test.cpp regression/piston_test.cpp

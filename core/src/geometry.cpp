@@ -145,8 +145,8 @@ double fluid_height(const std::vector<GeometryObject>& objects, int dimension) {
   return hi - lo;
 }
 
-double estimate_particle_count(const std::vector<GeometryObject>& objects, double dp,
-                               int dim, int default_layers) {
+double estimate_particle_count(const std::vector<GeometryObject>& objects, double dp, int dim,
+                               int default_layers) {
   double total = 0;
   for (const auto& o : objects) {
     const double layers = o.params.has("layers") && o.params.integer("layers") > 0
@@ -170,7 +170,8 @@ double estimate_particle_count(const std::vector<GeometryObject>& objects, doubl
       if (o.params.boolean("closed") && xy.size() >= 4)
         length += std::hypot(xy[0] - xy[xy.size() - 2], xy[1] - xy[xy.size() - 1]);
       // A band of `layers` along the length, and a square of them at every joint.
-      total += length / dp * (layers + 1) + double(xy.size() / 2) * (2 * layers + 1) * (2 * layers + 1);
+      total +=
+          length / dp * (layers + 1) + double(xy.size() / 2) * (2 * layers + 1) * (2 * layers + 1);
     } else if (o.type == "wall_mesh") {
       double area = 0;
       for (const auto& t : o.mesh) area += t.area();

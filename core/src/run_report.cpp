@@ -44,6 +44,9 @@ void write_summary_json(const std::string& path, const RunSummary& s, const RunD
   j["scene"] = run.scene_file;
   j["name"] = run.scene_name;
   j["status"] = s.status;
+  if (s.stop_signal) j["stop_signal"] = s.stop_signal;
+  j["resumed"] = s.resumed;
+  if (!s.checkpoint.empty()) j["checkpoint"] = s.checkpoint;
   j["dimension"] = run.dimension;
   j["components"] = json::array();
   for (const auto& [name, lib] : run.components)

@@ -3,8 +3,8 @@
 
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
-#include <unistd.h>
 #include <tbb/parallel_reduce.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -293,6 +293,7 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
         components_.push_back(e.make_2d(c.params));
       else
         components_.push_back(e.make_3d(c.params));
+      component_labels_.push_back(c.label());
       components_.back()->setup(setup);
     } catch (...) {
       rethrow_setup_error(file, c.path, c.name);

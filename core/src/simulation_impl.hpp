@@ -5,6 +5,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <deque>
 #include <fstream>
 #include <functional>
@@ -28,6 +29,7 @@ class SimulationImpl final : public Simulation {
   SimulationImpl(const Scene& scene, const PluginCatalog& catalog, const CreateOptions& options);
   Plan plan() const override;
   RunSummary run(const RunOptions& options) override;
+  void restore(const std::string& checkpoint_file) override;  // checkpoint.cpp
   std::uint64_t state_hash() const override { return flumen::state_hash(particles_); }
   ParticleSnapshot snapshot() const override { return particle_snapshot(particles_, time_); }
 
@@ -70,6 +72,11 @@ class SimulationImpl final : public Simulation {
     return fluid_energy(particles_, constants_.gravity_vector<D>(), *eos_);
   }
   StepContext<D> step_context(double time);
+  // The whole state of the run into `path`, atomically (checkpoint.cpp); probe files are
+  // flushed first and their lengths kept, so that a resumed run continues them exactly.
+  void write_checkpoint(const std::string& path, const std::string& invocation);
+  // FNV-1a of the resolved scene JSON: a checkpoint is of this scene only.
+  std::uint64_t scene_hash() const;
 
   // Libraries first: destroyed after every object they created.
   std::vector<std::shared_ptr<LoadedLibrary>> libraries_;
@@ -79,6 +86,7 @@ class SimulationImpl final : public Simulation {
   std::unique_ptr<Kernel> kernel_;
   std::unique_ptr<EquationOfState> eos_;
   std::vector<std::unique_ptr<Component<D>>> components_;
+  std::vector<std::string> component_labels_;  // of components_, for the checkpoint
   ParticleStore<D> particles_;
   CellLinkedList<D> cells_;
   NeighbourList neighbours_;
@@ -126,6 +134,14 @@ class SimulationImpl final : public Simulation {
   double skin_ = 0;
   bool list_stale_ = true;
   long list_builds_ = 0, evaluations_ = 0;
+  // The run's course that outlives one call of run(): kept in checkpoints.
+  long frame_count_ = 0;
+  double next_frame_ = 0, next_checkpoint_ = 0;
+  PvdCollection::Entries frames_written_;
+  double mass_start_ = 0, energy_start_ = 0, min_dt_ = INFINITY, max_dt_ = 0;
+  bool resumed_ = false;
+  // Bytes of each probe file at the checkpoint a run resumes (by probe name).
+  std::vector<std::pair<std::string, std::uint64_t>> probe_bytes_;
   bool list_outdated() const;
 };
 

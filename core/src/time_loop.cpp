@@ -1,6 +1,7 @@
 // The time loop of a run: rate evaluations, the step, guards, frames, the report.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -222,8 +223,11 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   const std::string out = options.out_dir.empty() ? "results/" + scene_.name : options.out_dir;
   s.out_dir = out;
   std::unique_ptr<PvdCollection> pvd;
-  long frame = 0;
+  const std::string checkpoint = (fs::path(out) / "checkpoint.bin").string();
   if (options.write_output) {
+    // A checkpoint cut short by a crash is only a temporary file: the last whole one stays.
+    std::error_code stale;
+    fs::remove(checkpoint + ".tmp", stale);
     std::error_code ec;
     fs::create_directories(fs::path(out) / "frames", ec);
     if (write_probes_ && !probe_outputs_.empty())
@@ -231,15 +235,44 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
     if (ec) throw InputError(out + ": cannot create output directory: " + ec.message());
     if (write_probes_)
       for (const auto& [name, columns] : probe_outputs_) {
-        auto f = std::make_unique<std::ofstream>(fs::path(out) / "probes" / (name + ".csv"));
-        f->precision(10);
-        *f << "t";
-        for (const auto& c : columns) *f << ',' << c;
-        *f << '\n';
+        const fs::path path = fs::path(out) / "probes" / (name + ".csv");
+        std::unique_ptr<std::ofstream> f;
+        if (resumed_) {
+          // The file as it was at the checkpoint: rows written after it are cut.
+          const auto kept = std::find_if(probe_bytes_.begin(), probe_bytes_.end(),
+                                         [&](const auto& p) { return p.first == name; });
+          if (kept == probe_bytes_.end())
+            throw InputError(checkpoint + ": holds no probe '" + name + "'");
+          if (!fs::exists(path) || fs::file_size(path) < kept->second)
+            throw InputError(path.string() + ": shorter than at the checkpoint (" +
+                             std::to_string(kept->second) +
+                             " bytes): the run's files were altered; cannot continue them");
+          fs::resize_file(path, kept->second);
+          f = std::make_unique<std::ofstream>(path, std::ios::app);
+          f->precision(10);
+        } else {
+          f = std::make_unique<std::ofstream>(path);
+          f->precision(10);
+          *f << "t";
+          for (const auto& c : columns) *f << ',' << c;
+          *f << '\n';
+        }
+        if (!*f) throw InputError(path.string() + ": cannot write probe file");
         probe_files_.push_back(std::move(f));
       }
-    if (frame_interval_ > 0)
-      pvd = std::make_unique<PvdCollection>((fs::path(out) / "particles.pvd").string());
+    if (frame_interval_ > 0) {
+      pvd = std::make_unique<PvdCollection>((fs::path(out) / "particles.pvd").string(),
+                                            frames_written_);
+      if (resumed_) {
+        // Frames written after the checkpoint are remade by this run.
+        for (long k = frame_count_;; ++k) {
+          char name[64];
+          std::snprintf(name, sizeof name, "frame_%06ld.vtp", k);
+          if (!fs::remove(fs::path(out) / "frames" / name, ec)) break;
+        }
+        pvd->write();
+      }
+    }
   }
   double output_seconds = 0;
   // Probe rows reach the disk at every frame (before it, so that a frame on disk means its
@@ -256,10 +289,11 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
     if (!pvd) return;
     const auto t0 = Clock::now();
     char name[64];
-    std::snprintf(name, sizeof name, "frame_%06ld.vtp", frame++);
+    std::snprintf(name, sizeof name, "frame_%06ld.vtp", frame_count_++);
     write_vtp_frame<D>((fs::path(out) / "frames" / name).string(), particles_, time_,
                        frame_fields_);
     pvd->add(time_, std::string("frames/") + name);
+    frames_written_ = pvd->frames();
     output_seconds += seconds_since(t0);
   };
 
@@ -270,9 +304,8 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   };
   ictx.time_step = [this]() { return time_step_limit(); };
 
-  s.min_dt = INFINITY;
-  double next_frame = frame_interval_;
   auto wall0 = Clock::now();
+  auto last_checkpoint = wall0;
   auto last_progress = wall0;
   long last_progress_step = 0;
   // Any exception (a guard, or plugin code already given its place) stops the run;
@@ -290,22 +323,30 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
     }
   };
   try {
-    // Initial state: pressure from the EOS (and any boundary state) before frame 0.
-    cells_.build(particles_.position());
-    particles_.permute(cells_.order());
-    list_stale_ = true;
-    evaluate_rates(time_);
-    run_phase(Phase::observe, time_);
+    if (!resumed_) {
+      // Initial state: pressure from the EOS (and any boundary state) before frame 0.
+      cells_.build(particles_.position());
+      particles_.permute(cells_.order());
+      list_stale_ = true;
+      evaluate_rates(time_);
+      run_phase(Phase::observe, time_);
+    }
     if (options.progress) report_start(out, options.write_output, max_steps);
-    write_frame();
-    s.mass_start = total_mass();
-    s.energy_start = total_energy();
-    // Stage times count the time loop only, not the initial evaluation.
+    if (resumed_ && options.progress) spdlog::info("resuming at {} from its checkpoint", when());
+    if (!resumed_) {
+      write_frame();
+      mass_start_ = total_mass();
+      energy_start_ = total_energy();
+      next_frame_ = frame_interval_;
+      next_checkpoint_ = options.checkpoint_interval;
+      // Counts of the time loop only, not of the initial evaluation.
+      list_builds_ = evaluations_ = 0;
+      limit_decisions_.assign(limit_decisions_.size(), 0);
+    }
+    // Stage times count the time loop only (of this call, when resumed).
     for (auto& st : stages_) st.seconds = 0;
     neighbour_seconds_ = output_seconds = 0;  // frame 0 is written before the timed loop
-    list_builds_ = evaluations_ = 0;
-    limit_decisions_.assign(limit_decisions_.size(), 0);
-    wall0 = last_progress = Clock::now();
+    wall0 = last_progress = last_checkpoint = Clock::now();
     while (time_ < end_time_ * (1 - 1e-12) && (max_steps == 0 || step_ < max_steps)) {
       if (step_ % reorder_interval_ == 0 && list_outdated()) {
         // Reorder by cell only when the neighbour list must be rebuilt anyway.
@@ -327,17 +368,38 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
       wrap_periodic();
       time_ += dt_;
       ++step_;
-      s.min_dt = std::min(s.min_dt, dt_);
-      s.max_dt = std::max(s.max_dt, dt_);
+      min_dt_ = std::min(min_dt_, dt_);
+      max_dt_ = std::max(max_dt_, dt_);
       if (step_ == 1 && options.progress) report_first_step();
       run_phase(Phase::post_step, time_);
       guard();
       run_phase(Phase::observe, time_);
-      if (frame_interval_ > 0 && time_ >= next_frame * (1 - 1e-9)) {
+      if (frame_interval_ > 0 && time_ >= next_frame_ * (1 - 1e-9)) {
         write_frame();
-        while (next_frame <= time_ * (1 + 1e-9)) next_frame += frame_interval_;
+        while (next_frame_ <= time_ * (1 + 1e-9)) next_frame_ += frame_interval_;
       } else if (seconds_since(last_probe_flush) >= kProbeFlushSeconds) {
         flush_probes();
+      }
+      // Checkpoints: by simulated time, by wall time, and when asked to stop.
+      const int stop = options.stop ? options.stop->load() : 0;
+      const bool by_time =
+          options.checkpoint_interval > 0 && time_ >= next_checkpoint_ * (1 - 1e-9);
+      if (by_time)
+        while (next_checkpoint_ <= time_ * (1 + 1e-9))
+          next_checkpoint_ += options.checkpoint_interval;
+      const bool by_wall = options.checkpoint_wall_interval > 0 &&
+                           seconds_since(last_checkpoint) >= options.checkpoint_wall_interval;
+      if (options.write_output && (by_time || by_wall || stop)) {
+        const auto t0 = Clock::now();
+        write_checkpoint(checkpoint, options.invocation);
+        s.checkpoint = checkpoint;
+        last_checkpoint = Clock::now();
+        output_seconds += seconds_since(t0);
+      }
+      if (stop) {
+        s.status = "interrupted";
+        s.stop_signal = stop;
+        break;
       }
       if (options.progress && seconds_since(last_progress) >= progress_interval_) {
         const double el = seconds_since(last_progress);
@@ -363,6 +425,11 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
       s.wall_seconds > 0 ? s.particles * double(s.steps) / s.wall_seconds : 0;
   s.neighbours_per_particle =
       particles_.size() ? double(neighbours_.pair_count()) / particles_.size() : 0;
+  s.mass_start = mass_start_;
+  s.energy_start = energy_start_;
+  s.min_dt = min_dt_;
+  s.max_dt = max_dt_;
+  s.resumed = resumed_;
   s.mass_end = total_mass();
   s.energy_end = total_energy();
   s.state_hash = state_hash();

@@ -103,6 +103,10 @@ void write_vtp_frame(const std::string& path, const ParticleStore<D>& p, double 
 
 void PvdCollection::add(double time, const std::string& relative_file) {
   frames_.emplace_back(time, relative_file);
+  write();
+}
+
+void PvdCollection::write() const {
   const std::string tmp = path_ + ".tmp";
   {
     std::ofstream out(tmp);
@@ -112,6 +116,7 @@ void PvdCollection::add(double time, const std::string& relative_file) {
     for (const auto& [t, f] : frames_)
       out << "    <DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\"" << f << "\"/>\n";
     out << "  </Collection>\n</VTKFile>\n";
+    if (!out) throw SimulationError(tmp + ": write failed (disk full?)");
   }
   std::filesystem::rename(tmp, path_);
 }

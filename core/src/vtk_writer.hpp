@@ -27,8 +27,13 @@ void write_vtp_frame(const std::string& path, const ParticleStore<D>& particles,
 // A .pvd collection, rewritten in full after each frame so it is always valid.
 class PvdCollection {
  public:
-  explicit PvdCollection(std::string path) : path_(std::move(path)) {}
+  using Entries = std::vector<std::pair<double, std::string>>;  // time, file
+  explicit PvdCollection(std::string path, Entries frames = {})
+      : path_(std::move(path)), frames_(std::move(frames)) {}
   void add(double time, const std::string& relative_file);
+  const Entries& frames() const { return frames_; }
+  // Writes the collection as it is (atomically); add() calls it.
+  void write() const;
 
  private:
   std::string path_;

@@ -39,6 +39,10 @@ class KineticEnergyProbe final : public Component<D> {
       c.write_probe(probe_, row);
     });
   }
+  // The clock is the probe's only state that changes during a run: a checkpoint keeps it,
+  // so that a resumed run samples at the same times as one never stopped.
+  void save_state(ComponentState& state) const override { clock_.save(state, "next_sample"); }
+  void restore_state(const ComponentState& state) override { clock_.restore(state, "next_sample"); }
 
  private:
   std::string name_;

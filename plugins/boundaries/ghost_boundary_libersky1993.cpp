@@ -75,6 +75,11 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
     }
   }
 
+  void save_state(ComponentState& state) const override { state.put("reflected", reflected_); }
+  void restore_state(const ComponentState& state) override {
+    reflected_ = state.integer("reflected");
+  }
+
  private:
   struct Plane {
     Vec<D> normal0;

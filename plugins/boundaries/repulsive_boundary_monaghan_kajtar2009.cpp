@@ -62,6 +62,9 @@ class RepulsiveBoundaryMonaghanKajtar2009 final : public Component<D> {
     }
   }
 
+  void save_state(ComponentState& state) const override { clock_.save(state, "next_sample"); }
+  void restore_state(const ComponentState& state) override { clock_.restore(state, "next_sample"); }
+
  private:
   // The fields both stages read; wall normals and the object motion for the Kos form.
   // The force needs the objects' rotation (Kos form); the force probe their centroids.

@@ -173,6 +173,27 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
     }
   }
 
+  void save_state(ComponentState& state) const override {
+    clock_.save(state, "next_force_sample");
+    state.put("previous_time", previous_time_);
+    state.put("initialised", initialised_);
+    state.put("check_due", check_due_);
+    state.put("checked_step", checked_step_);
+    state.put("last_drift", last_drift_);
+    state.put("last_min_gamma", last_min_gamma_);
+    state.put("reflected", reflected_);
+  }
+  void restore_state(const ComponentState& state) override {
+    clock_.restore(state, "next_force_sample");
+    previous_time_ = state.number("previous_time");
+    initialised_ = state.number("initialised") != 0;
+    check_due_ = state.number("check_due") != 0;
+    checked_step_ = state.integer("checked_step");
+    last_drift_ = state.number("last_drift");
+    last_min_gamma_ = state.number("last_min_gamma");
+    reflected_ = state.integer("reflected");
+  }
+
  private:
   // The closed forms are those of the Wendland C2 kernel: check the kernel's shape.
   static void check_wendland(const Kernel& k) {

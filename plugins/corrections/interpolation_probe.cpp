@@ -44,6 +44,9 @@ class InterpolationProbe final : public Component<D> {
     for (int k = 0; k < 4; ++k) s.add_summary_figure(names[k], [this, k] { return figures_[k]; });
   }
 
+  void save_state(ComponentState& state) const override { state.put("done", done_); }
+  void restore_state(const ComponentState& state) override { done_ = state.number("done") != 0; }
+
  private:
   void measure(const StepContext<D>& c) {
     const auto x = c[x_];

@@ -52,6 +52,18 @@ class KernelGradientCorrection final : public Component<D> {
     s.add_summary_figure("evaluations", [this] { return double(evaluations_); });
   }
 
+  // The counters of the summary figures, so that a resumed run reports the whole run.
+  void save_state(ComponentState& state) const override {
+    state.put("fallbacks", fallbacks_);
+    state.put("most", most_);
+    state.put("evaluations", evaluations_);
+  }
+  void restore_state(const ComponentState& state) override {
+    fallbacks_ = state.integer("fallbacks");
+    most_ = state.integer("most");
+    evaluations_ = state.integer("evaluations");
+  }
+
  private:
   void compute(StepContext<D>& c) {
     const auto x = c[x_];

@@ -26,6 +26,11 @@ class ShepardDensityFilter final : public Component<D> {
     st.run([this](StepContext<D>& c) { filter(c); });
   }
 
+  void save_state(ComponentState& state) const override { state.put("last_step", last_step_); }
+  void restore_state(const ComponentState& state) override {
+    last_step_ = state.integer("last_step");
+  }
+
  private:
   void filter(StepContext<D>& c) {
     if (c.step == 0 || c.step % interval_ != 0 || c.step == last_step_) return;

@@ -36,6 +36,9 @@ class VelocityVerletIntegrator final : public Component<D> {
     s.set_integrator([this](IntegratorContext<D>& c) { return advance(c); });
   }
 
+  void save_state(ComponentState& state) const override { state.put("first", first_); }
+  void restore_state(const ComponentState& state) override { first_ = state.number("first") != 0; }
+
  private:
   double advance(IntegratorContext<D>& c) {
     if (first_) c.evaluate_rates(c.time), first_ = false;

@@ -41,6 +41,9 @@ class ConservationProbe final : public Component<D> {
     });
   }
 
+  void save_state(ComponentState& state) const override { clock_.save(state, "next_sample"); }
+  void restore_state(const ComponentState& state) override { clock_.restore(state, "next_sample"); }
+
  private:
   std::vector<double> sample(const StepContext<D>& c) const {
     const auto x = c[x_];

@@ -44,6 +44,9 @@ class FrontProbe final : public Component<D> {
     });
   }
 
+  void save_state(ComponentState& state) const override { clock_.save(state, "next_sample"); }
+  void restore_state(const ComponentState& state) override { clock_.restore(state, "next_sample"); }
+
  private:
   std::string name_;
   double interval_, origin_;
@@ -89,6 +92,9 @@ class WallForceProbe final : public Component<D> {
       c.write_probe(probe_, row);
     });
   }
+
+  void save_state(ComponentState& state) const override { clock_.save(state, "next_sample"); }
+  void restore_state(const ComponentState& state) override { clock_.restore(state, "next_sample"); }
 
  private:
   // Force F = sum_k f_k on the object's wall particles k, f_k the reaction of the
@@ -213,6 +219,9 @@ class PressureProbe final : public Component<D> {
       c.write_probe(probe_, std::span<const double>(values, object_.empty() ? 2 : 2 + D));
     });
   }
+
+  void save_state(ComponentState& state) const override { clock_.save(state, "next_sample"); }
+  void restore_state(const ComponentState& state) override { clock_.restore(state, "next_sample"); }
 
  private:
   std::string name_, object_;

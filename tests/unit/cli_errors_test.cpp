@@ -99,7 +99,8 @@ TEST(CliErrors, TooManyParticlesAreRefusedBeforeAnyIsMade) {
   expect_error(run_flumen("run " + scene + " --max-particles 5000"),
                "about 5.16e+03 particles (0.00516 GB at 1e+03 B each), more than --max-particles");
   EXPECT_EQ(run_flumen("plan " + scene + " --max-particles 5200").exit_code, 0);
-  expect_error(run_flumen("plan " + scene + " --max-particles -1"), "--max-particles: must be >= 0");
+  expect_error(run_flumen("plan " + scene + " --max-particles -1"),
+               "--max-particles: must be >= 0");
 }
 
 TEST(CliErrors, WrongKindOfComponentInASection) {

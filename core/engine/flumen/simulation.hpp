@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -45,6 +46,15 @@ struct RunOptions {
   bool write_output = true;  // frames, probes, summary
   long max_steps = 0;        // overrides run.max_steps when > 0
   bool progress = true;
+  // Checkpoints (out_dir/checkpoint.bin, docs/reliability.md): every so much simulated
+  // time (s) and every so much wall-clock time (s); 0: never. With write_output only.
+  double checkpoint_interval = 0, checkpoint_wall_interval = 0;
+  // When it holds a non-zero value (a signal number), the run stops at the end of the
+  // current step, writes a checkpoint and returns with status "interrupted".
+  const std::atomic<int>* stop = nullptr;
+  // How to remake this run (JSON, the caller's choice): kept in each checkpoint for
+  // `flumen resume`, which reads it back with checkpoint_invocation().
+  std::string invocation = "{}";
 };
 
 struct StageTime {
@@ -54,7 +64,7 @@ struct StageTime {
 
 // Figures of a finished (or stopped) run; also written to summary.json.
 struct RunSummary {
-  std::string status = "completed";  // or "failed: <message>"
+  std::string status = "completed";  // "interrupted", or "failed: <message>"
   long steps = 0;
   double end_time = 0, wall_seconds = 0, particle_steps_per_second = 0;
   double mass_start = 0, mass_end = 0, energy_start = 0, energy_end = 0;
@@ -75,6 +85,9 @@ struct RunSummary {
   };
   std::vector<Figure> component_figures;  // SetupContext::add_summary_figure
   std::string out_dir;
+  int stop_signal = 0;     // the signal that interrupted the run (status "interrupted")
+  std::string checkpoint;  // the last checkpoint written ("" if none)
+  bool resumed = false;    // the run continued a checkpoint (Simulation::restore)
 };
 
 // The particle state in id order (vectors padded to 3 components), for tests and tools.
@@ -100,9 +113,19 @@ class Simulation {
   // Runs to the end time. On a guard failure: writes what was good, then throws
   // SimulationError (summary.json records the failure).
   virtual RunSummary run(const RunOptions& options) = 0;
+  // Continues the run a checkpoint holds: the state of every particle field, the time,
+  // step and counters, the objects, the neighbour list and each component's own state
+  // (Component::save_state). Refuses (InputError, naming the file and what differs) a
+  // checkpoint of another build or plugin ABI, a truncated or corrupted one, or one of a
+  // scene that has changed since. Call before run(), which then continues the run.
+  virtual void restore(const std::string& checkpoint_file) = 0;
   virtual std::uint64_t state_hash() const = 0;
   virtual ParticleSnapshot snapshot() const = 0;
 };
+
+// The invocation (RunOptions::invocation) a checkpoint keeps, once the file is known to
+// be whole and of this build (InputError otherwise): what `flumen resume` remakes.
+std::string checkpoint_invocation(const std::string& checkpoint_file);
 
 // 64-bit FNV-1a over bytes, used for state hashes.
 std::uint64_t fnv1a(const void* data, std::size_t bytes,

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "flumen/cell_linked_list.hpp"
+#include "flumen/component_state.hpp"
 #include "flumen/equation_of_state.hpp"
 #include "flumen/kernel.hpp"
 #include "flumen/neighbour_list.hpp"
@@ -319,6 +320,14 @@ class Component {
  public:
   virtual ~Component() = default;
   virtual void setup(SetupContext<D>& context) = 0;
+  // Checkpoint and restart (docs/reliability.md): the state this component changes during
+  // a run and reads later, beyond its particle fields (the core keeps every field). A
+  // component with such state (a SampleClock, the time of its previous call, a counter)
+  // must write all of it here and read it back in restore_state, or a resumed run differs
+  // from one that was never stopped. restore_state runs after setup(); the defaults keep
+  // nothing, which is right for a component whose members are fixed after setup().
+  virtual void save_state(ComponentState& state) const { (void)state; }
+  virtual void restore_state(const ComponentState& state) { (void)state; }
 };
 
 }  // namespace flumen

@@ -1,6 +1,10 @@
 // When a probe samples: at t = 0 and then every `interval` of simulated time.
 #pragma once
 
+#include <string>
+
+#include "flumen/component_state.hpp"
+
 namespace flumen {
 
 // Decides when a probe samples: at t = 0 and then every `interval` of simulated time
@@ -15,6 +19,9 @@ struct SampleClock {
     while (next <= t) next += interval;
     return true;
   }
+  // The clock in a checkpoint (Component::save_state): only `next` changes.
+  void save(ComponentState& state, const std::string& key) const { state.put(key, next); }
+  void restore(const ComponentState& state, const std::string& key) { next = state.number(key); }
 };
 
 }  // namespace flumen

@@ -1,0 +1,194 @@
+// Checkpoint and restart (issue 13): a run killed or stopped and resumed ends exactly as
+// the run that was never stopped; bad checkpoints are refused saying why.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "checkpoint_file.hpp"
+#include "test_support.hpp"
+
+namespace flumen {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run_flumen;
+
+// The piston flume: dummy walls, a moving piston (motion.prescribed), a force probe, a
+// frame every 0.02 s; to t = 0.1 s (about 1 400 steps).
+const std::string kPiston = std::string(FLUMEN_SOURCE_DIR) + "/configs/piston2d.json";
+const std::string kShort = " --set run.end_time=0.1 --log-level warn";
+
+nlohmann::json summary(const test::TempDir& dir) {
+  return nlohmann::json::parse(test::read_text(dir.file("summary.json")));
+}
+
+// Starts `flumen args` in the background, waits until `file` exists (at most about two
+// minutes), waits `delay` s more, sends `signal` and returns the exit status of flumen
+// as the shell reports it (128 + signal when the signal ended it).
+int run_then_signal(const std::string& args, const std::string& file, int signal, double delay) {
+  const std::string cmd = std::string("FLUMEN_PLUGIN_PATH= ") + FLUMEN_BINARY + " " + args +
+                          " >/dev/null 2>&1 & pid=$!; n=0; while [ ! -e " + file +
+                          " ] && kill -0 $pid 2>/dev/null && [ $n -lt 12000 ]; do sleep 0.01;" +
+                          " n=$((n+1)); done; sleep " + std::to_string(delay) + "; kill -" +
+                          std::to_string(signal) + " $pid; wait $pid";
+  const int status = std::system(("sh -c '" + cmd + "'").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Each frame file, and the collection, byte for byte.
+void expect_same_frames(const test::TempDir& a, const test::TempDir& b) {
+  EXPECT_EQ(test::read_text(a.file("particles.pvd")), test::read_text(b.file("particles.pvd")));
+  std::size_t frames = 0;
+  for (const auto& e : fs::directory_iterator(a.file("frames"))) {
+    const auto other = fs::path(b.file("frames")) / e.path().filename();
+    ASSERT_TRUE(fs::exists(other)) << other;
+    EXPECT_TRUE(test::read_text(e.path().string()) == test::read_text(other.string()))
+        << e.path().filename();
+    ++frames;
+  }
+  EXPECT_EQ(frames, static_cast<std::size_t>(std::distance(fs::directory_iterator(b.file("frames")),
+                                                           fs::directory_iterator{})));
+}
+
+// SIGKILL mid-run, after at least one checkpoint, then `flumen resume`: the same state
+// hash as the run that was never stopped, the same probe rows (none missing or twice) and
+// the same frames; for one and for two threads.
+TEST(Checkpoint, KilledAndResumedRunEndsAsTheUninterruptedRun) {
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE("threads " + std::to_string(threads));
+    const std::string t = " --threads " + std::to_string(threads);
+    test::TempDir full, cut;
+    ASSERT_EQ(
+        run_flumen("run " + kPiston + " --out " + full.path().string() + kShort + t).exit_code, 0);
+    const int killed = run_then_signal("run " + kPiston + " --out " + cut.path().string() + kShort +
+                                           t + " --checkpoint-interval 0.01",
+                                       cut.file("checkpoint.bin"), 9, 0.3);
+    ASSERT_EQ(killed, 128 + 9) << "the run ended before the kill";
+    ASSERT_FALSE(fs::exists(cut.file("summary.json")));
+    const auto r = run_flumen("resume " + cut.path().string() + t + " --log-level warn");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(summary(cut)["state_hash"], summary(full)["state_hash"]);
+    EXPECT_EQ(summary(cut)["steps"], summary(full)["steps"]);
+    EXPECT_TRUE(summary(cut)["resumed"].get<bool>());
+    EXPECT_EQ(test::read_text(cut.file("probes/piston_force.csv")),
+              test::read_text(full.file("probes/piston_force.csv")));
+    expect_same_frames(full, cut);
+  }
+}
+
+// The same for the component with the most state of its own (boundary.semi_analytic: the
+// time of its previous evaluation, whether gamma is initialised, its check and crossing
+// counters, the force probe's clock), on the still-water tank with its force probe.
+TEST(Checkpoint, KilledAndResumedSemiAnalyticTankEndsAsTheUninterruptedRun) {
+  const std::string scene = std::string(FLUMEN_SOURCE_DIR) + "/configs/still_water2d.json" +
+                            " --set components.4.type=boundary.semi_analytic" +
+                            " --set geometry.1.layers=1 --set run.end_time=0.3" +
+                            " --set output.frame_interval=0.05 --log-level warn --threads 2";
+  test::TempDir full, cut;
+  ASSERT_EQ(run_flumen("run " + scene + " --out " + full.path().string()).exit_code, 0);
+  const int killed = run_then_signal(
+      "run " + scene + " --out " + cut.path().string() + " --checkpoint-interval 0.02",
+      cut.file("checkpoint.bin"), 9, 0.2);
+  ASSERT_EQ(killed, 128 + 9) << "the run ended before the kill";
+  const auto r = run_flumen("resume " + cut.path().string() + " --threads 2 --log-level warn");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(summary(cut)["state_hash"], summary(full)["state_hash"]);
+  EXPECT_EQ(summary(cut)["component_figures"], summary(full)["component_figures"]);
+  for (const char* probe : {"force_tank", "semi_analytic_gamma", "semi_analytic_wall_crossings"})
+    EXPECT_EQ(test::read_text(cut.file(std::string("probes/") + probe + ".csv")),
+              test::read_text(full.file(std::string("probes/") + probe + ".csv")))
+        << probe;
+  expect_same_frames(full, cut);
+}
+
+// SIGINT and SIGTERM stop at the end of the step: a checkpoint, summary.json with status
+// "interrupted", exit 130 or 143; resumed, the run ends as the uninterrupted one.
+TEST(Checkpoint, SigintAndSigtermStopCleanlyWithACheckpoint) {
+  test::TempDir full;
+  ASSERT_EQ(run_flumen("run " + kPiston + " --out " + full.path().string() + kShort).exit_code, 0);
+  for (const int signal : {SIGINT, SIGTERM}) {
+    SCOPED_TRACE("signal " + std::to_string(signal));
+    test::TempDir cut;
+    const int code = run_then_signal("run " + kPiston + " --out " + cut.path().string() + kShort,
+                                     cut.file("frames/frame_000001.vtp"), signal, 0.0);
+    ASSERT_EQ(code, 128 + signal);
+    const auto s = summary(cut);
+    ASSERT_EQ(s["status"], "interrupted");
+    EXPECT_EQ(s["stop_signal"], signal);
+    EXPECT_LT(s["end_time"].get<double>(), 0.1);
+    ASSERT_TRUE(fs::exists(cut.file("checkpoint.bin")));
+    const auto r = run_flumen("resume " + cut.path().string() + " --log-level warn");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(summary(cut)["status"], "completed");
+    EXPECT_EQ(summary(cut)["state_hash"], summary(full)["state_hash"]);
+    EXPECT_EQ(test::read_text(cut.file("probes/piston_force.csv")),
+              test::read_text(full.file("probes/piston_force.csv")));
+  }
+}
+
+// A checkpoint after 5 steps (the wall-clock interval is tiny: one at every step).
+std::string short_run_with_checkpoint(const test::TempDir& dir, const std::string& scene) {
+  const auto r =
+      run_flumen("run " + scene + " --out " + dir.path().string() +
+                 " --set run.max_steps=5 --log-level warn" + " --checkpoint-wall-interval 1e-9");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(summary(dir)["checkpoint"], dir.file("checkpoint.bin"));
+  return dir.file("checkpoint.bin");
+}
+
+void expect_refused(const test::TempDir& dir, const std::string& fragment) {
+  const auto r = run_flumen("resume " + dir.path().string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(fragment), std::string::npos) << "expected '" << fragment << "' in\n"
+                                                        << r.output;
+}
+
+TEST(Checkpoint, TruncatedOrCorruptedCheckpointsAreRefused) {
+  test::TempDir dir;
+  const std::string file = short_run_with_checkpoint(dir, kPiston);
+  const std::string whole = test::read_text(file);
+  test::write_text(file, whole.substr(0, whole.size() / 2));
+  expect_refused(dir, "checkpoint.bin: the checkpoint is truncated");
+  std::string flipped = whole;
+  flipped[flipped.size() / 2] ^= 0x10;
+  test::write_text(file, flipped);
+  expect_refused(dir, "checkpoint.bin: the checkpoint is corrupted (its checksum does not match)");
+  test::write_text(file, "not a checkpoint");
+  expect_refused(dir, "checkpoint.bin: not a flumen checkpoint");
+  fs::remove(file);
+  expect_refused(dir, "checkpoint.bin: no checkpoint");
+}
+
+TEST(Checkpoint, CheckpointsOfAnotherBuildOrPluginAbiAreRefused) {
+  test::TempDir dir;
+  const std::string file = short_run_with_checkpoint(dir, kPiston);
+  std::string payload;
+  const CheckpointHeader header = read_checkpoint_file(file, payload);
+  CheckpointHeader other = header;
+  other.source_id = "0123456789ab";
+  write_checkpoint_file(file, other, payload);
+  expect_refused(dir, "written by another build of flumen");
+  other = header;
+  other.plugin_abi = header.plugin_abi - 1;
+  write_checkpoint_file(file, other, payload);
+  expect_refused(dir, "written with plugin ABI " + std::to_string(header.plugin_abi - 1));
+  write_checkpoint_file(file, header, payload);
+  EXPECT_EQ(run_flumen("resume " + dir.path().string() + " --log-level warn").exit_code, 0);
+}
+
+TEST(Checkpoint, AChangedSceneIsRefused) {
+  test::TempDir dir;
+  const std::string scene = dir.file("scene.json");
+  test::write_text(scene, test::read_text(kPiston));
+  test::TempDir out;
+  short_run_with_checkpoint(out, scene);
+  auto j = nlohmann::json::parse(test::read_text(scene));
+  j["fluid"]["density"] = 998.0;
+  test::write_text(scene, j.dump(2));
+  expect_refused(out, "the scene has changed since the checkpoint");
+}
+
+}  // namespace
+}  // namespace flumen
