@@ -28,7 +28,7 @@ const char* kUsage = R"(usage: flumen COMMAND [ARGS] [OPTIONS]
 
 commands:
   run SCENE        run a scene (--out DIR, --threads N, --set path=value, --log-level L,
-                   --checkpoint-interval S, --checkpoint-wall-interval S)
+                   --checkpoint-interval S, --checkpoint-wall-interval S, --overwrite)
   resume DIR       continue the run whose folder DIR holds a checkpoint (--threads N)
   plan SCENE       validate a scene; print the libraries it loads and its ordered stages
   plugins          list the components found in plugin manifests (loads no code)
@@ -46,6 +46,8 @@ checkpoints (run, resume; DIR/checkpoint.bin, replaced atomically):
 common options:
   --plugin-path DIR   also search DIR for plugins (repeatable; FLUMEN_PLUGIN_PATH works too)
   --set path=value    override a scene value, e.g. --set discretisation.spacing=0.002
+  --overwrite         run into a folder that holds an earlier run's results: they are
+                      removed when the new run starts writing (without it: refused)
   --max-particles N   refuse a scene whose geometry makes more than about N particles
                       (default: as many as the available memory holds; run, plan, bench)
   --version, --help
@@ -58,7 +60,7 @@ struct Options {
   long steps = 200;
   double max_particles = 0;
   double checkpoint_interval = -1, checkpoint_wall_interval = -1;  // < 0: not given
-  bool no_plots = false;
+  bool no_plots = false, overwrite = false;
 };
 
 std::unique_ptr<tbb::global_control> limit_threads(int threads) {
@@ -240,6 +242,7 @@ int cmd_run(const Options& o) {
   auto sim = make_simulation(o);
   RunOptions ro;
   ro.out_dir = o.out.empty() ? "results/" + load_scene(o.target, o.sets).name : o.out;
+  ro.overwrite = o.overwrite;
   ro.checkpoint_interval = std::max(0.0, o.checkpoint_interval);
   ro.checkpoint_wall_interval = std::max(0.0, o.checkpoint_wall_interval);
   nlohmann::json inv = {{"scene", absolute(o.target)},
@@ -345,8 +348,8 @@ int main(int argc, char** argv) {
       "plugin-path", po::value(&o.plugin_paths)->composing(), "")("steps", po::value(&o.steps), "")(
       "output,o", po::value(&o.output_file), "")("command", po::value(&o.command), "")(
       "target", po::value(&o.target), "")("jobs", po::value(&o.jobs), "")(
-      "no-plots", po::bool_switch(&o.no_plots), "")("checkpoint-interval",
-                                                    po::value(&o.checkpoint_interval), "")(
+      "no-plots", po::bool_switch(&o.no_plots), "")("overwrite", po::bool_switch(&o.overwrite), "")(
+      "checkpoint-interval", po::value(&o.checkpoint_interval), "")(
       "checkpoint-wall-interval", po::value(&o.checkpoint_wall_interval), "")(
       "max-particles", po::value(&o.max_particles), "");
   po::positional_options_description pos;
@@ -406,7 +409,7 @@ int main(int argc, char** argv) {
       so.study_file = o.target;
       so.jobs = o.jobs;
       so.plots = !o.no_plots;
-      for (const auto& p : o.plugin_paths) so.plugin_path_args += " --plugin-path " + p;
+      for (const auto& p : o.plugin_paths) so.plugin_paths.push_back(absolute(p));
       return run_study(so);
     }
     throw InputError("unknown command '" + o.command +

@@ -4,9 +4,12 @@
 #include "study.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
+
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <csignal>
 
 #include <algorithm>
 #include <chrono>
@@ -20,6 +23,8 @@
 #include <thread>
 
 #include "flumen/error.hpp"
+#include "flumen/plugin_catalog.hpp"
+#include "flumen/simulation.hpp"
 #include "study_model.hpp"
 
 #include <cstring>
@@ -35,35 +40,125 @@ struct Run {
   const Point* point;
   int repetition;
   fs::path dir;
+  bool resume = false;  // continue its checkpoint (a run that was stopped)
 };
 
+// The file in a run's folder that keys it to its point's resolved scene.
+const char* kSceneKeyFile = "study_scene_hash.txt";
+
+std::string hex(std::uint64_t v) {
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+// A run of flumen in its own process group (a Ctrl-C at the terminal reaches only the
+// study, which stops each run with one SIGTERM), its output in <run>.log.
 pid_t spawn_run(const Study& s, const Run& r, const StudyOptions& o) {
-  std::vector<std::string> args = {fs::read_symlink("/proc/self/exe").string(),
-                                   "run",
-                                   s.scene.string(),
-                                   "--out",
-                                   r.dir.string(),
-                                   "--threads",
-                                   std::to_string(s.threads_per_run),
-                                   "--log-level",
-                                   "warn"};
-  for (const auto& set : s.sets) args.insert(args.end(), {"--set", set});
-  for (const auto& set : r.point->sets) args.insert(args.end(), {"--set", set});
-  std::stringstream extra(o.plugin_path_args);
-  for (std::string w; extra >> w;) args.push_back(w);
+  std::vector<std::string> args = {fs::read_symlink("/proc/self/exe").string()};
+  if (r.resume) {
+    args.insert(args.end(), {"resume", r.dir.string()});
+  } else {
+    args.insert(args.end(), {"run", s.scene.string(), "--out", r.dir.string()});
+    for (const auto& set : s.sets) args.insert(args.end(), {"--set", set});
+    for (const auto& set : r.point->sets) args.insert(args.end(), {"--set", set});
+    for (const auto& p : o.plugin_paths) args.insert(args.end(), {"--plugin-path", p});
+  }
+  args.insert(args.end(), {"--threads", std::to_string(s.threads_per_run), "--log-level", "warn"});
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   const std::string log = (r.dir.parent_path() / (r.dir.filename().string() + ".log")).string();
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(),
+                                   O_WRONLY | O_CREAT | (r.resume ? O_APPEND : O_TRUNC), 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
   if (rc != 0) throw InputError("cannot start " + args[0] + ": " + std::strerror(rc));
   return pid;
+}
+
+// Each point's scene as a run would resolve and validate it (the simulation is made, as
+// `flumen plan` does, no step is taken), and each metric against what that scene writes:
+// a probe_reference metric needs the probe and its column, a summary figure of a
+// component (/component_figures/<component>/<name>) needs that figure. Returns the hash
+// of each point's resolved scene; throws the first error in full, naming the point.
+std::vector<std::uint64_t> check_points(const Study& s, const std::vector<Point>& points,
+                                        const StudyOptions& o) {
+  PluginCatalog catalog(plugin_search_path(o.plugin_paths));
+  std::vector<std::uint64_t> hashes;
+  for (const auto& p : points) {
+    const std::string point = where(s, "/grid") + "point " + p.id + ": ";
+    std::vector<std::string> sets = s.sets;
+    sets.insert(sets.end(), p.sets.begin(), p.sets.end());
+    Plan plan;
+    try {
+      const Scene scene = load_scene(s.scene.string(), sets);
+      const std::string text = scene.root.dump();
+      hashes.push_back(fnv1a(text.data(), text.size()));
+      plan = Simulation::create(scene, catalog)->plan();
+    } catch (const InputError& e) {
+      throw InputError(point + e.what());
+    }
+    std::vector<const Metric*> metrics = {&s.metric};
+    for (const auto& m : s.also_report) metrics.push_back(&m);
+    for (const Metric* m : metrics) {
+      if (m->type == "probe_reference") {
+        const auto probe = std::find_if(plan.probes.begin(), plan.probes.end(),
+                                        [&](const auto& q) { return q.first == m->probe; });
+        std::string known;
+        for (const auto& q : plan.probes) known += (known.empty() ? "" : ", ") + q.first;
+        if (probe == plan.probes.end())
+          throw InputError(point + "metric '" + m->name + "': the scene writes no probe '" +
+                           m->probe + "' (its probes: " + (known.empty() ? "none" : known) + ")");
+        const auto& columns = probe->second;
+        if (std::find(columns.begin(), columns.end(), m->column) == columns.end()) {
+          std::string names;
+          for (const auto& c : columns) names += (names.empty() ? "" : ", ") + c;
+          throw InputError(point + "metric '" + m->name + "': probe '" + m->probe +
+                           "' has no column '" + m->column + "' (its columns: " + names + ")");
+        }
+      } else if (m->pointer.rfind("/component_figures/", 0) == 0) {
+        const std::string rest = m->pointer.substr(19);
+        const auto slash = rest.find('/');
+        const std::string component = rest.substr(0, slash),
+                          name = slash == std::string::npos ? "" : rest.substr(slash + 1);
+        std::string known;
+        bool found = false;
+        for (const auto& [c, n] : plan.summary_figures) {
+          known += (known.empty() ? "" : ", ") + c + "/" + n;
+          found = found || (c == component && n == name);
+        }
+        if (!found)
+          throw InputError(point + "metric '" + m->name + "': the scene gives no summary figure " +
+                           m->pointer + " (its figures: /component_figures/" +
+                           (known.empty() ? "none" : "{" + known + "}") + ")");
+      }
+    }
+  }
+  return hashes;
+}
+
+std::string read_key(const fs::path& dir) {
+  std::ifstream in(dir / kSceneKeyFile);
+  std::string key;
+  in >> key;
+  return key;
+}
+
+// The signal that asked the study to stop, 0 while none has (no SA_RESTART: waitpid
+// returns, and the study forwards it to its runs).
+volatile std::sig_atomic_t study_stop = 0;
+extern "C" void on_study_signal(int signal) {
+  study_stop = signal;
 }
 
 // Least-squares slope of log(error) against log(resolution): the convergence order.
@@ -95,34 +190,68 @@ int run_study(const StudyOptions& o) {
   int jobs = o.jobs > 0 ? o.jobs : s.parallel_runs;
   if (jobs <= 0) jobs = std::max(1, int(std::thread::hardware_concurrency()) / s.threads_per_run);
 
-  // Finished runs (a summary.json, completed or failed) are kept; the others are run.
+  std::printf("study %s: checking the scenes of its %zu points\n", s.name.c_str(), points.size());
+  std::fflush(stdout);
+  const std::vector<std::uint64_t> keys = check_points(s, points, o);
+
+  // Finished runs (a summary.json, completed or failed) of the point's scene as it is now
+  // are kept; stopped runs of it are resumed; the others are run (again).
   std::vector<Run> all, pending;
+  std::vector<std::string> changed;
+  std::size_t resumed = 0;
   for (const auto& p : points)
     for (int k = 0; k < s.repetitions; ++k) {
       Run r{&p, k, s.out / "runs" / p.id / ("rep" + std::to_string(k))};
       all.push_back(r);
-      if (read_summary(r.dir).is_null()) {
+      const json summary = read_summary(r.dir);
+      const bool same = read_key(r.dir) == hex(keys[p.index]);
+      const std::string status = summary.is_object() ? summary.value("status", "") : "";
+      if (same && status == "interrupted" && fs::exists(r.dir / "checkpoint.bin")) {
+        r.resume = true;
+        pending.push_back(r);
+        ++resumed;
+      } else if (!same || summary.is_null() || status == "interrupted") {
+        if (!summary.is_null() && !same) changed.push_back(p.id + "/rep" + std::to_string(k));
         fs::remove_all(r.dir);
-        fs::create_directories(r.dir.parent_path());
+        fs::create_directories(r.dir);
+        std::ofstream(r.dir / kSceneKeyFile) << hex(keys[p.index]) << '\n';
         pending.push_back(r);
       }
     }
+  if (!changed.empty()) {
+    std::string list;
+    for (const auto& c : changed) list += (list.empty() ? "" : ", ") + c;
+    std::printf("%zu run(s) of points whose scene changed since they ran, run again: %s\n",
+                changed.size(), list.c_str());
+  }
   std::printf(
-      "study %s: %zu points x %d repetitions; %zu runs to do (%zu finished before), %d "
-      "at a time, %d thread(s) each\n",
+      "study %s: %zu points x %d repetitions; %zu runs to do (%zu finished before, %zu to "
+      "resume), %d at a time, %d thread(s) each\n",
       s.name.c_str(), points.size(), s.repetitions, pending.size(), all.size() - pending.size(),
-      jobs, s.threads_per_run);
+      resumed, jobs, s.threads_per_run);
   std::fflush(stdout);
+  struct sigaction action {};
+  action.sa_handler = on_study_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+  bool forwarded = false;
   const auto start = std::chrono::steady_clock::now();
   std::map<pid_t, Run> running;
   std::size_t next = 0, done = 0;
-  while (next < pending.size() || !running.empty()) {
-    while (next < pending.size() && int(running.size()) < jobs) {
+  while ((next < pending.size() && !study_stop) || !running.empty()) {
+    while (next < pending.size() && int(running.size()) < jobs && !study_stop) {
       const Run& r = pending[next++];
       running.emplace(spawn_run(s, r, o), r);
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
+    if (study_stop && !forwarded) {
+      // Each run stops at the end of its step with a checkpoint; the next call resumes it.
+      for (const auto& [child, run] : running) kill(child, SIGTERM);
+      forwarded = true;
+    }
+    if (pid < 0 && errno == EINTR) continue;
     if (pid < 0) break;
     const auto it = running.find(pid);
     if (it == running.end()) continue;
@@ -136,11 +265,14 @@ int run_study(const StudyOptions& o) {
     for (std::size_t a = 0; a < s.axes.size(); ++a)
       label += (a ? ", " : "") + s.axes[a].name + " " + s.axes[a].labels[r.point->value[a]];
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const bool stopped = summary.is_object() && summary.value("status", "") == "interrupted";
     std::printf("[%zu/%zu] %s (rep %d): %s, %s = %s, %.1f s; elapsed %.0f s, about %.0f s left\n",
                 done, pending.size(), label.c_str(), r.repetition,
-                code == 0 ? "done" : ("exit " + std::to_string(code)).c_str(),
-                s.metric.name.c_str(), number(metric_of(s, r.dir, summary)).c_str(),
-                summary.value("wall_time_s", 0.0), elapsed,
+                stopped     ? "stopped (checkpoint kept)"
+                : code == 0 ? "done"
+                            : ("exit " + std::to_string(code)).c_str(),
+                s.metric.name.c_str(), stopped ? "-" : number(metric_of(s, r.dir, summary)).c_str(),
+                summary.is_object() ? summary.value("wall_time_s", 0.0) : 0.0, elapsed,
                 elapsed / done * (pending.size() - done));
     std::fflush(stdout);
     if (summary.is_null())  // the run was refused or crashed before writing a summary
@@ -149,6 +281,15 @@ int run_study(const StudyOptions& o) {
                                  r.dir.filename().string() + ".log"}}
                  .dump()
           << '\n';
+  }
+
+  if (study_stop) {
+    std::fprintf(stderr,
+                 "flumen: study %s stopped by %s: its running runs stopped with a checkpoint, %zu "
+                 "not started; run flumen study %s again to continue\n",
+                 s.name.c_str(), study_stop == SIGINT ? "SIGINT" : "SIGTERM", pending.size() - next,
+                 o.study_file.c_str());
+    return 128 + study_stop;
   }
 
   // One row per run; per point the mean wall time and throughput over the repetitions.
@@ -293,10 +434,29 @@ int run_study(const StudyOptions& o) {
     const std::string python = env_python                       ? env_python
                                : fs::exists("/usr/bin/python3") ? "/usr/bin/python3"
                                                                 : "python3";
-    const std::string cmd = python + " '" + script.string() + "' '" + s.out.string() + "'";
-    if (std::system(cmd.c_str()) != 0)
-      throw InputError("plotting failed (" + cmd +
-                       "); study.csv and study.md are written. Install python3-matplotlib.");
+    const std::string cmd = python + " '" + script.string() + "' '" + s.out.string() + "' 2>&1";
+    // The script's own output: on a failure its last lines are the cause.
+    std::string output;
+    FILE* pipe = popen(cmd.c_str(), "r");
+    if (pipe) {
+      char buf[4096];
+      for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) output.append(buf, n);
+    }
+    const int rc = pipe ? pclose(pipe) : -1;
+    if (rc != 0) {
+      while (!output.empty() && output.back() == '\n') output.pop_back();
+      std::size_t from = output.size();
+      for (int lines = 0; lines < 6 && from != std::string::npos && from > 0; ++lines)
+        from = output.rfind('\n', from - 1);
+      const std::string cause = output.substr(from == std::string::npos ? 0 : from + 1);
+      throw InputError("plotting failed: " + cmd + " exited with " + std::to_string(rc) + ":\n" +
+                       (cause.empty() ? "(no output)" : cause) +
+                       "\nstudy.csv and study.md are written" +
+                       (output.find("No module named 'matplotlib'") != std::string::npos
+                            ? "; install python3-matplotlib"
+                            : ""));
+    }
+    std::fputs(output.c_str(), stdout);
     return 0;
   }
   throw InputError("plot_study.py not found; study.csv and study.md are written");

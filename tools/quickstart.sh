@@ -5,5 +5,5 @@ cd "$(dirname "$0")/.."
 bash tools/install_dependencies.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
-./build/bin/flumen run configs/dambreak2d.json --out results/dambreak2d
+./build/bin/flumen run configs/dambreak2d.json --out results/dambreak2d --overwrite
 echo "open results/dambreak2d/particles.pvd in ParaView; the front is in results/dambreak2d/probes/front.csv"

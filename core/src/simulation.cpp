@@ -409,6 +409,8 @@ Plan SimulationImpl<D>::plan() const {
                       {},
                       {}});
   for (const auto& f : particles_.fields()) p.fields.emplace_back(f.name, f.owner);
+  p.probes = probe_outputs_;
+  for (const auto& f : summary_figures_) p.summary_figures.emplace_back(f.component, f.name);
   for (std::size_t i = 0; i < particles_.size(); ++i)
     (particles_.kind()[i] == kFluid ? p.fluid_particles : p.wall_particles)++;
   p.smoothing_length = constants_.smoothing_length;

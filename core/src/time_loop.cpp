@@ -32,6 +32,49 @@ std::string format_duration(double s) {
   return os.str();
 }
 
+// The files of a run in its folder: summary.json, particles.pvd, the checkpoint (and
+// its temporary), frames/frame_*.vtp and probes/*.csv; nothing else the folder holds.
+std::vector<std::filesystem::path> run_files(const std::filesystem::path& out) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> files;
+  for (const char* name : {"summary.json", "particles.pvd", "particles.pvd.tmp", "checkpoint.bin",
+                           "checkpoint.bin.tmp"})
+    if (fs::exists(out / name)) files.push_back(out / name);
+  std::error_code ec;
+  for (const char* sub : {"frames", "probes"}) {
+    if (!fs::is_directory(out / sub, ec)) continue;
+    for (const auto& e : fs::directory_iterator(out / sub, ec)) {
+      const std::string name = e.path().filename().string();
+      const bool frame = std::string(sub) == "frames" && name.rfind("frame_", 0) == 0;
+      const bool probe = std::string(sub) == "probes" && e.path().extension() == ".csv";
+      if (frame || probe) files.push_back(e.path());
+    }
+  }
+  return files;
+}
+
+// Refuses a folder with an earlier run's files, or (overwrite) removes them.
+void clear_earlier_results(const std::string& out, bool overwrite) {
+  const auto files = run_files(out);
+  if (files.empty()) return;
+  if (!overwrite) {
+    std::size_t frames = 0, probes = 0;
+    for (const auto& f : files)
+      frames += f.parent_path().filename() == "frames",
+          probes += f.parent_path().filename() == "probes";
+    throw InputError(out + ": holds the results of an earlier run (" +
+                     std::to_string(files.size() - frames - probes) + " run files, " +
+                     std::to_string(frames) + " frames, " + std::to_string(probes) +
+                     " probe files); give --overwrite to replace them, or another --out");
+  }
+  for (const auto& f : files) {
+    std::error_code ec;
+    std::filesystem::remove(f, ec);
+    if (ec)
+      throw InputError(f.string() + ": cannot remove the earlier run's file: " + ec.message());
+  }
+}
+
 }  // namespace
 
 template <int D>
@@ -225,6 +268,7 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   std::unique_ptr<PvdCollection> pvd;
   const std::string checkpoint = (fs::path(out) / "checkpoint.bin").string();
   if (options.write_output) {
+    if (!resumed_) clear_earlier_results(out, options.overwrite);
     // A checkpoint cut short by a crash is only a temporary file: the last whole one stays.
     std::error_code stale;
     fs::remove(checkpoint + ".tmp", stale);

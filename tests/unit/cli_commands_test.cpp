@@ -304,13 +304,13 @@ TEST(CliCommands, StudyRunsTheGridResumesAndPlots) {
   // When it runs, and runs again,
   const auto first = test::run_flumen("study " + study);
   ASSERT_EQ(first.exit_code, 0) << first.output;
-  EXPECT_NE(first.output.find("4 runs to do (0 finished before)"), std::string::npos)
+  EXPECT_NE(first.output.find("4 runs to do (0 finished before, 0 to resume)"), std::string::npos)
       << first.output;
   EXPECT_NE(first.output.find("[4/4]"), std::string::npos) << first.output;
   const auto second = test::run_flumen("study " + study);
   ASSERT_EQ(second.exit_code, 0) << second.output;
   // Then the second run reuses every finished point,
-  EXPECT_NE(second.output.find("0 runs to do (4 finished before)"), std::string::npos)
+  EXPECT_NE(second.output.find("0 runs to do (4 finished before, 0 to resume)"), std::string::npos)
       << second.output;
   // the table has a row per run with a finite metric, the corrected gradient beats the
   // plain one at the edge, and the plots are PNG files.

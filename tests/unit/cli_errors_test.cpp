@@ -103,6 +103,44 @@ TEST(CliErrors, TooManyParticlesAreRefusedBeforeAnyIsMade) {
                "--max-particles: must be >= 0");
 }
 
+// The files of a folder, relative to it, sorted.
+std::vector<std::string> files_in(const test::TempDir& dir) {
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir.path()))
+    files.push_back(std::filesystem::relative(e.path(), dir.path()).string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Issue 13: a second run into the folder of a longer one left the old frames beside the
+// new particles.pvd. Now it is refused, the earlier files untouched; with --overwrite
+// the earlier run's files (and only they) are replaced, frames included.
+TEST(CliErrors, AFolderWithAnEarlierRunIsRefusedUnlessOverwriteIsGiven) {
+  const std::string scene = std::string(FLUMEN_SOURCE_DIR) + "/configs/dambreak2d.json";
+  test::TempDir out;
+  const std::string run = "run " + scene + " --out " + out.path().string() +
+                          " --set output.frame_interval=0.002 --log-level warn";
+  ASSERT_EQ(run_flumen(run + " --set run.end_time=0.01").exit_code, 0);
+  test::write_text(out.file("notes.txt"), "the user's own file\n");
+  const auto before = files_in(out);
+  const std::string summary = test::read_text(out.file("summary.json"));
+  expect_error(run_flumen(run + " --set run.end_time=0.004"),
+               out.path().string() +
+                   ": holds the results of an earlier run (2 run files, 6 frames, 1 probe files); "
+                   "give --overwrite to replace them, or another --out");
+  EXPECT_EQ(files_in(out), before);
+  EXPECT_EQ(test::read_text(out.file("summary.json")), summary);
+
+  ASSERT_EQ(run_flumen(run + " --set run.end_time=0.004 --overwrite").exit_code, 0);
+  EXPECT_EQ(files_in(out), (std::vector<std::string>{
+                               "frames", "frames/frame_000000.vtp", "frames/frame_000001.vtp",
+                               "frames/frame_000002.vtp", "notes.txt", "particles.pvd", "probes",
+                               "probes/front.csv", "summary.json"}));
+  EXPECT_EQ(test::read_text(out.file("notes.txt")), "the user's own file\n");
+  const std::string pvd = test::read_text(out.file("particles.pvd"));
+  EXPECT_EQ(std::count(pvd.begin(), pvd.end(), '\n'), 3 + 3 + 2) << pvd;
+}
+
 TEST(CliErrors, WrongKindOfComponentInASection) {
   auto s = test::dambreak_scene();
   s["kernel"]["type"] = "eos.tait";

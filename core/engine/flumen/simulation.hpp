@@ -23,6 +23,10 @@ struct Plan {
   std::vector<std::pair<std::string, std::string>> components;  // name, library
   std::vector<PlanStage> stages;
   std::vector<std::pair<std::string, std::string>> fields;  // name, owner
+  // The probe files the run writes (probes/<name>.csv) with their columns after "t", and
+  // the summary figures (component, name: summary.json /component_figures/<c>/<n>).
+  std::vector<std::pair<std::string, std::vector<std::string>>> probes;
+  std::vector<std::pair<std::string, std::string>> summary_figures;
   std::size_t fluid_particles = 0, wall_particles = 0;
   double smoothing_length = 0, support_radius = 0, sound_speed = 0;
   // The wall decision: who made it (empty: no boundary component, the default) and what.
@@ -55,6 +59,11 @@ struct RunOptions {
   // How to remake this run (JSON, the caller's choice): kept in each checkpoint for
   // `flumen resume`, which reads it back with checkpoint_invocation().
   std::string invocation = "{}";
+  // An output folder that holds an earlier run's results (summary.json, particles.pvd,
+  // frames, probe files, a checkpoint) is refused (InputError) unless overwrite is set;
+  // with it, those files are removed when this run starts writing its own, so that no
+  // folder mixes two runs. A resumed run continues its own folder.
+  bool overwrite = false;
 };
 
 struct StageTime {
