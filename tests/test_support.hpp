@@ -1,8 +1,11 @@
 // Helpers shared by tests: running the flumen binary, temporary folders, scene files.
 #pragma once
 
+#include <sys/wait.h>
+
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -198,6 +201,20 @@ inline std::vector<FrameArray> frame_arrays(const std::string& vtp) {
     arrays.push_back(std::move(array));
   }
   return arrays;
+}
+
+// Starts `flumen args` in the background, waits until `file` exists (at most about two
+// minutes), waits `delay` s more, sends `signal` and returns the exit status of flumen
+// as the shell reports it (128 + signal when the signal ended it).
+inline int run_then_signal(const std::string& args, const std::string& file, int signal,
+                           double delay) {
+  const std::string cmd = std::string("FLUMEN_PLUGIN_PATH= ") + FLUMEN_BINARY + " " + args +
+                          " >/dev/null 2>&1 & pid=$!; n=0; while [ ! -e " + file +
+                          " ] && kill -0 $pid 2>/dev/null && [ $n -lt 12000 ]; do sleep 0.01;" +
+                          " n=$((n+1)); done; sleep " + std::to_string(delay) + "; kill -" +
+                          std::to_string(signal) + " $pid; wait $pid";
+  const int status = std::system(("sh -c '" + cmd + "'").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 inline std::string read_text(const std::string& path) {

@@ -41,6 +41,8 @@ void SimulationImpl<D>::write_checkpoint(const std::string& path, const std::str
   a.f64(max_dt_);
   a.f64(mass_start_);
   a.f64(energy_start_);
+  a.array(outflow_.data(), outflow_.size());
+  a.f64(outflow_mass_);
   a.i64(list_builds_);
   a.i64(evaluations_);
   a.array(limit_decisions_);
@@ -121,6 +123,8 @@ void SimulationImpl<D>::restore(const std::string& file) {
   max_dt_ = a.f64();
   mass_start_ = a.f64();
   energy_start_ = a.f64();
+  a.array_into(outflow_.data(), outflow_.size(), "the outflow counts");
+  outflow_mass_ = a.f64();
   list_builds_ = a.i64();
   evaluations_ = a.i64();
   limit_decisions_ = a.array<long>();

@@ -32,9 +32,15 @@ std::string format_vec(const Vec<D>& v) {
   return os.str();
 }
 
+std::string face_name(int face, int dimension) {
+  const char axis = "xyz"[face / 2];
+  return std::string(1, axis) + (face % 2 ? "_max" : "_min") +
+         (face / 2 == dimension - 1 ? (face % 2 ? " (top)" : " (bottom)") : "");
+}
+
 template <int D>
 void check_particles(const ParticleStore<D>& particles, const DomainBox<D>& domain,
-                     const std::string& when, double dt) {
+                     const std::string& when, double dt, double h) {
   const auto x = particles.position();
   const auto u = particles.velocity();
   const auto rho = particles.density();
@@ -73,9 +79,26 @@ void check_particles(const ParticleStore<D>& particles, const DomainBox<D>& doma
     os << "has non-finite position = " << format_vec<D>(x[i]);
   else if (!finite(u[i]))
     os << "has non-finite velocity = " << format_vec<D>(u[i]);
-  else
-    os << "left the domain: position = " << format_vec<D>(x[i])
-       << ", domain = " << format_vec<D>(domain.lo) << " to " << format_vec<D>(domain.hi);
+  else {
+    int face = 0;
+    for (int k = 0; k < D; ++k)
+      if (domain.period[k] == 0 && (x[i][k] < domain.lo[k] || x[i][k] > domain.hi[k]))
+        face = 2 * k + (x[i][k] > domain.hi[k]);
+    const int k = face / 2;
+    os << "left the domain through its closed " << face_name(face, D)
+       << " face: position = " << format_vec<D>(x[i]) << ", "
+       << "xyz"[k] << (face % 2 ? " > max = " : " < min = ")
+       << (face % 2 ? domain.hi[k] : domain.lo[k]) << ", velocity = " << format_vec<D>(u[i]);
+    const double step = u[i].norm() * dt;
+    if (h > 0 && step < h) {
+      // A particle that moved less than h in its step was thrown out by the flow (a
+      // splash over an open tank), not by a blow-up.
+      os << "; it moved " << step / h << " h in its last step: the flow carried it out, "
+         << "not an instability. Enlarge the domain, or let fluid leave there: "
+         << "\"domain\": {\"open\": [\"" << face_name(face, D).substr(0, 5) << "\"]}";
+      throw SimulationError(os.str());
+    }
+  }
   os << "; the time step may be too large (dt = " << dt << " s) or the case unstable";
   throw SimulationError(os.str());
 }
@@ -147,7 +170,7 @@ std::uint64_t state_hash(const ParticleStore<D>& particles) {
 #define FLUMEN_PARTICLE_STATE(D)                                                                   \
   template std::string format_vec<D>(const Vec<D>&);                                               \
   template void check_particles<D>(const ParticleStore<D>&, const DomainBox<D>&,                   \
-                                   const std::string&, double);                                    \
+                                   const std::string&, double, double);                            \
   template double fluid_mass<D>(const ParticleStore<D>&);                                          \
   template double fluid_energy<D>(const ParticleStore<D>&, const Vec<D>&, const EquationOfState&); \
   template std::uint64_t state_hash<D>(const ParticleStore<D>&);                                   \

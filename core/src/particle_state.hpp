@@ -21,14 +21,24 @@ template <int D>
 struct DomainBox {
   Vec<D> lo, hi;
   std::array<double, 3> period{0, 0, 0};
+  // Faces through which fluid may leave (domain.open): 2 k is the min face of axis k,
+  // 2 k + 1 its max face.
+  std::array<bool, 6> open{};
 };
+
+// "x_min", "x_max", "y_min", ...: the name of face f (2 k + side) of a D-dimensional box;
+// the up axis's faces are also "bottom" and "top" (read_open_faces accepts both).
+std::string face_name(int face, int dimension);
 
 // Throws SimulationError naming `when`, the particle id and the field of the first
 // particle (in store order) with a non-finite density or pressure, or (fluid only) a
 // non-finite position or velocity or a position outside the domain.
+// A fluid particle outside a closed face is named with the face; when it moved less than
+// a smoothing length `h` in its last step it was thrown out, not blown out, and the
+// message says so instead of blaming the time step.
 template <int D>
 void check_particles(const ParticleStore<D>& particles, const DomainBox<D>& domain,
-                     const std::string& when, double dt);
+                     const std::string& when, double dt, double h);
 
 // Sum of the fluid particles' masses (kg; per metre of span in 2D).
 template <int D>

@@ -103,6 +103,22 @@ void ParticleStore<D>::permute(std::span<const std::uint32_t> order) {
 }
 
 template <int D>
+void ParticleStore<D>::keep(std::span<const std::uint32_t> kept) {
+  // In place: kept is ascending, so kept[i] >= i and no value is overwritten before use.
+  const std::size_t m = kept.size();
+  for (auto& col : scalars_)
+    for (std::size_t i = 0; i < m; ++i) col[i] = col[kept[i]];
+  for (auto& col : vectors_)
+    for (std::size_t i = 0; i < m; ++i) col[i] = col[kept[i]];
+  for (std::size_t i = 0; i < m; ++i) {
+    id_[i] = id_[kept[i]];
+    kind_[i] = kind_[kept[i]];
+    group_[i] = group_[kept[i]];
+  }
+  resize(m);
+}
+
+template <int D>
 std::size_t ParticleStore<D>::bytes_per_particle() const {
   return scalars_.size() * sizeof(double) + vectors_.size() * sizeof(VecD) + 1 +
          sizeof(std::uint64_t) + sizeof(std::uint32_t);

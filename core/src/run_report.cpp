@@ -46,6 +46,12 @@ void write_summary_json(const std::string& path, const RunSummary& s, const RunD
   j["status"] = s.status;
   if (s.stop_signal) j["stop_signal"] = s.stop_signal;
   j["resumed"] = s.resumed;
+  if (!s.outflow.empty()) {
+    long total = 0;
+    j["outflow"] = {{"faces", json::object()}, {"mass", s.outflow_mass}};
+    for (const auto& [face, n] : s.outflow) j["outflow"]["faces"][face] = n, total += n;
+    j["outflow"]["total"] = total;
+  }
   if (!s.checkpoint.empty()) j["checkpoint"] = s.checkpoint;
   j["dimension"] = run.dimension;
   j["components"] = json::array();

@@ -55,6 +55,44 @@ DomainBox<D> read_domain(const std::string& file, const Parameters& domain) {
   return box;
 }
 
+template <int D>
+void read_open_faces(const std::string& file, const nlohmann::json& domain, DomainBox<D>& box) {
+  if (!domain.is_object() || !domain.contains("open")) return;
+  const nlohmann::json& open = domain.at("open");
+  const nlohmann::json names = open.is_string() ? nlohmann::json::array({open}) : open;
+  std::string allowed;
+  for (int f = 0; f < 2 * D; ++f) allowed += face_name(f, D).substr(0, 5) + ", ";
+  allowed += "left, right, bottom, top";
+  if (!names.is_array())
+    throw InputError(
+        scene_error(file, "/domain/open", "expected a face name or an array of them: " + allowed));
+  for (std::size_t n = 0; n < names.size(); ++n) {
+    const std::string at = "/domain/open/" + std::to_string(n);
+    if (!names[n].is_string())
+      throw InputError(scene_error(file, at, "expected a face name: " + allowed));
+    const std::string name = names[n].get<std::string>();
+    int face = -1;
+    for (int f = 0; f < 2 * D; ++f)
+      if (name == face_name(f, D).substr(0, 5)) face = f;
+    if (name == "left") face = 0;
+    if (name == "right") face = 1;
+    if (name == "bottom") face = 2 * (D - 1);
+    if (name == "top") face = 2 * (D - 1) + 1;
+    if (face < 0)
+      throw InputError(scene_error(file, at,
+                                   "'" + name + "' is not a face of a " + std::to_string(D) +
+                                       "D domain; faces: " + allowed));
+    if (box.period[face / 2] > 0)
+      throw InputError(scene_error(file, at,
+                                   "'" + name + "' is on a periodic axis: fluid leaving there " +
+                                       "re-enters at the other side"));
+    box.open[face] = true;
+  }
+}
+
+template void read_open_faces<2>(const std::string&, const nlohmann::json&, DomainBox<2>&);
+template void read_open_faces<3>(const std::string&, const nlohmann::json&, DomainBox<3>&);
+
 template SceneConstants read_scene_constants<2>(const std::string&, const Parameters&,
                                                 const Parameters&, double);
 template SceneConstants read_scene_constants<3>(const std::string&, const Parameters&,

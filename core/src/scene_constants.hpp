@@ -1,6 +1,8 @@
 // The constants of a scene (spacing, h, density, gravity, speeds) and its domain box.
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 
 #include "flumen/parameters.hpp"
@@ -18,5 +20,11 @@ SceneConstants read_scene_constants(const std::string& file, const Parameters& f
                                     const Parameters& discretisation, double fluid_height);
 template <int D>
 DomainBox<D> read_domain(const std::string& file, const Parameters& domain);
+
+// /domain/open: the faces through which fluid may leave, a name or an array of names
+// ("x_min", "x_max", "y_min", "y_max", "z_min", "z_max"; "left", "right", and "bottom",
+// "top" for the up axis, the last one); not on a periodic axis. Sets box.open.
+template <int D>
+void read_open_faces(const std::string& file, const nlohmann::json& domain, DomainBox<D>& box);
 
 }  // namespace flumen

@@ -182,7 +182,7 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
   };
   const Parameters fluid = section("fluid", fluid_schema());
   const Parameters disc = section("discretisation", discretisation_schema());
-  const Parameters domain = section("domain", domain_schema());
+  const Parameters domain = section("domain", domain_schema(), {"open"});
   const Parameters output = section("output", output_schema(), {"fields"});
   const Parameters run = section("run", run_schema());
   const auto geometry = parse_geometry(scene_);
@@ -216,9 +216,20 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
                             "; give each instance its own \"name\""));
 
   constants_ = read_scene_constants<D>(file, fluid, disc, fluid_height(geometry, D));
-  const DomainBox<D> box = read_domain<D>(file, domain);
+  DomainBox<D> box = read_domain<D>(file, domain);
+  read_open_faces<D>(file, r.at("domain"), box);
   domain_lo_ = box.lo;
   domain_hi_ = box.hi;
+  open_faces_ = box.open;
+  if (std::find(open_faces_.begin(), open_faces_.end(), true) != open_faces_.end()) {
+    // The outflow count: a probe row at every step that removes particles.
+    std::vector<std::string> columns;
+    for (int f = 0; f < 2 * D; ++f)
+      if (open_faces_[f]) columns.push_back("removed_" + face_name(f, D).substr(0, 5));
+    columns.push_back("removed_total");
+    outflow_probe_ = static_cast<int>(probe_outputs_.size());
+    probe_outputs_.emplace_back("outflow", columns);
+  }
   constants_.period = box.period;
   for (int k = 0; k < D; ++k)
     constants_.domain_min[k] = box.lo[k], constants_.domain_max[k] = box.hi[k];

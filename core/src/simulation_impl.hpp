@@ -65,8 +65,12 @@ class SimulationImpl final : public Simulation {
   double time_step_limit();
   // The guard after every step: non-finite state or fluid outside the domain.
   void guard() const {
-    check_particles(particles_, {domain_lo_, domain_hi_, constants_.period}, when(), dt_);
+    check_particles(particles_, {domain_lo_, domain_hi_, constants_.period, open_faces_}, when(),
+                    dt_, constants_.smoothing_length);
   }
+  // Removes the fluid particles that left through an open face and counts them
+  // (time_loop.cpp); the neighbour list is then rebuilt.
+  void remove_outflow();
   double total_mass() const { return fluid_mass(particles_); }
   double total_energy() const {
     return fluid_energy(particles_, constants_.gravity_vector<D>(), *eos_);
@@ -123,6 +127,11 @@ class SimulationImpl final : public Simulation {
   WallTreatment walls_;
   std::string walls_owner_;
   Vec<D> domain_lo_, domain_hi_;
+  std::array<bool, 6> open_faces_{};
+  std::array<long, 6> outflow_{};  // fluid particles removed through each face
+  double outflow_mass_ = 0;
+  int outflow_probe_ = -1;  // index of probes/outflow.csv (with an open face)
+  std::vector<std::uint32_t> kept_;
   double end_time_ = 0, frame_interval_ = 0, progress_interval_ = 2;
   long max_steps_ = 0, reorder_interval_ = 1;
   bool write_probes_ = true;

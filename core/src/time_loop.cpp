@@ -212,6 +212,49 @@ void SimulationImpl<D>::evaluate_rates(double time, bool frozen, RateTerms terms
 }
 
 template <int D>
+void SimulationImpl<D>::remove_outflow() {
+  if (outflow_probe_ < 0) return;
+  const auto x = particles_.position();
+  const auto kind = particles_.kind();
+  // The face a fluid particle left through, or -1 (inside, a wall, or through a closed
+  // face: the guard then stops the run).
+  auto leaving = [&](std::size_t i) {
+    if (kind[i] != kFluid) return -1;
+    int face = -1;
+    for (int k = 0; k < D; ++k) {
+      if (x[i][k] < domain_lo_[k]) face = open_faces_[2 * k] ? 2 * k : -2;
+      if (x[i][k] > domain_hi_[k]) face = open_faces_[2 * k + 1] ? 2 * k + 1 : -2;
+      if (face == -2) return -1;
+    }
+    return face;
+  };
+  const double any = reduce_max(x.size(), -1.0, [&](std::size_t i) { return double(leaving(i)); });
+  if (any < 0) return;
+  kept_.clear();
+  std::array<long, 6> removed{};
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const int face = leaving(i);
+    if (face < 0) {
+      kept_.push_back(static_cast<std::uint32_t>(i));
+    } else {
+      ++removed[face];
+      outflow_mass_ += particles_.mass()[i];
+    }
+  }
+  particles_.keep(kept_);
+  list_stale_ = true;
+  long total = 0;
+  std::vector<double> row;
+  for (int f = 0; f < 2 * D; ++f) {
+    outflow_[f] += removed[f];
+    total += outflow_[f];
+    if (open_faces_[f]) row.push_back(double(outflow_[f]));
+  }
+  row.push_back(double(total));
+  step_context(time_).write_probe(outflow_probe_, row);
+}
+
+template <int D>
 void SimulationImpl<D>::freeze_pair_geometry() {
   // x_ij as it was when w and f were computed (the positions of the last renewal).
   auto& nl = neighbours_;
@@ -416,6 +459,7 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
       max_dt_ = std::max(max_dt_, dt_);
       if (step_ == 1 && options.progress) report_first_step();
       run_phase(Phase::post_step, time_);
+      remove_outflow();
       guard();
       run_phase(Phase::observe, time_);
       if (frame_interval_ > 0 && time_ >= next_frame_ * (1 - 1e-9)) {
@@ -474,6 +518,9 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   s.min_dt = min_dt_;
   s.max_dt = max_dt_;
   s.resumed = resumed_;
+  for (int f = 0; f < 2 * D; ++f)
+    if (open_faces_[f]) s.outflow.emplace_back(face_name(f, D).substr(0, 5), outflow_[f]);
+  s.outflow_mass = outflow_mass_;
   s.mass_end = total_mass();
   s.energy_end = total_energy();
   s.state_hash = state_hash();
@@ -546,6 +593,7 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   template void SimulationImpl<D>::wrap_periodic();                              \
   template void SimulationImpl<D>::evaluate_rates(double, bool, RateTerms);      \
   template void SimulationImpl<D>::freeze_pair_geometry();                       \
+  template void SimulationImpl<D>::remove_outflow();                             \
   template double SimulationImpl<D>::time_step_limit();                          \
   template RunSummary SimulationImpl<D>::run(const RunOptions&);
 FLUMEN_TIME_LOOP(2)

@@ -24,19 +24,6 @@ nlohmann::json summary(const test::TempDir& dir) {
   return nlohmann::json::parse(test::read_text(dir.file("summary.json")));
 }
 
-// Starts `flumen args` in the background, waits until `file` exists (at most about two
-// minutes), waits `delay` s more, sends `signal` and returns the exit status of flumen
-// as the shell reports it (128 + signal when the signal ended it).
-int run_then_signal(const std::string& args, const std::string& file, int signal, double delay) {
-  const std::string cmd = std::string("FLUMEN_PLUGIN_PATH= ") + FLUMEN_BINARY + " " + args +
-                          " >/dev/null 2>&1 & pid=$!; n=0; while [ ! -e " + file +
-                          " ] && kill -0 $pid 2>/dev/null && [ $n -lt 12000 ]; do sleep 0.01;" +
-                          " n=$((n+1)); done; sleep " + std::to_string(delay) + "; kill -" +
-                          std::to_string(signal) + " $pid; wait $pid";
-  const int status = std::system(("sh -c '" + cmd + "'").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 // Each frame file, and the collection, byte for byte.
 void expect_same_frames(const test::TempDir& a, const test::TempDir& b) {
   EXPECT_EQ(test::read_text(a.file("particles.pvd")), test::read_text(b.file("particles.pvd")));
@@ -62,9 +49,9 @@ TEST(Checkpoint, KilledAndResumedRunEndsAsTheUninterruptedRun) {
     test::TempDir full, cut;
     ASSERT_EQ(
         run_flumen("run " + kPiston + " --out " + full.path().string() + kShort + t).exit_code, 0);
-    const int killed = run_then_signal("run " + kPiston + " --out " + cut.path().string() + kShort +
-                                           t + " --checkpoint-interval 0.01",
-                                       cut.file("checkpoint.bin"), 9, 0.3);
+    const int killed = test::run_then_signal("run " + kPiston + " --out " + cut.path().string() +
+                                                 kShort + t + " --checkpoint-interval 0.01",
+                                             cut.file("checkpoint.bin"), 9, 0.3);
     ASSERT_EQ(killed, 128 + 9) << "the run ended before the kill";
     ASSERT_FALSE(fs::exists(cut.file("summary.json")));
     const auto r = run_flumen("resume " + cut.path().string() + t + " --log-level warn");
@@ -88,7 +75,7 @@ TEST(Checkpoint, KilledAndResumedSemiAnalyticTankEndsAsTheUninterruptedRun) {
                             " --set output.frame_interval=0.05 --log-level warn --threads 2";
   test::TempDir full, cut;
   ASSERT_EQ(run_flumen("run " + scene + " --out " + full.path().string()).exit_code, 0);
-  const int killed = run_then_signal(
+  const int killed = test::run_then_signal(
       "run " + scene + " --out " + cut.path().string() + " --checkpoint-interval 0.02",
       cut.file("checkpoint.bin"), 9, 0.2);
   ASSERT_EQ(killed, 128 + 9) << "the run ended before the kill";
@@ -111,8 +98,9 @@ TEST(Checkpoint, SigintAndSigtermStopCleanlyWithACheckpoint) {
   for (const int signal : {SIGINT, SIGTERM}) {
     SCOPED_TRACE("signal " + std::to_string(signal));
     test::TempDir cut;
-    const int code = run_then_signal("run " + kPiston + " --out " + cut.path().string() + kShort,
-                                     cut.file("frames/frame_000001.vtp"), signal, 0.0);
+    const int code =
+        test::run_then_signal("run " + kPiston + " --out " + cut.path().string() + kShort,
+                              cut.file("frames/frame_000001.vtp"), signal, 0.0);
     ASSERT_EQ(code, 128 + signal);
     const auto s = summary(cut);
     ASSERT_EQ(s["status"], "interrupted");

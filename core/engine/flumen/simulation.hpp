@@ -94,6 +94,9 @@ struct RunSummary {
   };
   std::vector<Figure> component_figures;  // SetupContext::add_summary_figure
   std::string out_dir;
+  // Fluid particles removed through each open face (domain.open), and their mass (kg).
+  std::vector<std::pair<std::string, long>> outflow;
+  double outflow_mass = 0;
   int stop_signal = 0;     // the signal that interrupted the run (status "interrupted")
   std::string checkpoint;  // the last checkpoint written ("" if none)
   bool resumed = false;    // the run continued a checkpoint (Simulation::restore)

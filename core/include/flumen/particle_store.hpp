@@ -73,6 +73,10 @@ class ParticleStore {
   std::span<const std::uint64_t> id() const { return id_; }
   std::span<const std::uint32_t> group() const { return group_; }
 
+  // Keeps only the particles `kept` (indices, ascending), in that order: new[i] =
+  // old[kept[i]]; the store then holds kept.size() particles (outflow through an open
+  // face). Between steps only, like permute.
+  void keep(std::span<const std::uint32_t> kept);
   // Reorders every column: new[i] = old[order[i]]. Uses preallocated scratch.
   void permute(std::span<const std::uint32_t> order);
 
