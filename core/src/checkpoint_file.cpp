@@ -25,15 +25,20 @@ std::string system_error(const std::string& what) {
   return what + ": " + std::strerror(errno);
 }
 
+// A failed write removes the temporary (a full disk keeps no partial checkpoint); the
+// previous checkpoint is untouched.
+[[noreturn]] void fail_write(int fd, const std::string& tmp, const std::string& what) {
+  const std::string message = system_error(tmp.substr(0, tmp.size() - 4) + ": " + what);
+  ::close(fd);
+  ::unlink(tmp.c_str());
+  throw SimulationError(message + "; the previous checkpoint is kept");
+}
+
 void write_all(int fd, const char* data, std::size_t n, const std::string& path) {
   while (n > 0) {
     const ssize_t w = ::write(fd, data, n);
     if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) {
-      const std::string message = system_error(path + ": cannot write checkpoint");
-      ::close(fd);
-      throw SimulationError(message);
-    }
+    if (w <= 0) fail_write(fd, path, "cannot write checkpoint");
     data += w;
     n -= static_cast<std::size_t>(w);
   }
@@ -72,11 +77,7 @@ void write_checkpoint_file(const std::string& path, const CheckpointHeader& head
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw SimulationError(system_error(tmp + ": cannot create checkpoint"));
   write_all(fd, file.bytes().data(), file.bytes().size(), tmp);
-  if (::fsync(fd) != 0) {
-    const std::string message = system_error(tmp + ": cannot write checkpoint");
-    ::close(fd);
-    throw SimulationError(message);
-  }
+  if (::fsync(fd) != 0) fail_write(fd, tmp, "cannot write checkpoint");
   ::close(fd);
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
     throw SimulationError(system_error(path + ": cannot replace checkpoint"));

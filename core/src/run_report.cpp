@@ -1,11 +1,16 @@
 // The end-of-run report: times by phase and stage, and summary.json.
 #include "run_report.hpp"
 
+#include "flumen/error.hpp"
+
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -88,8 +93,19 @@ void write_summary_json(const std::string& path, const RunSummary& s, const RunD
   for (const auto& p : s.phase_times) j["phase_times_s"][p.name] = p.seconds;
   j["component_figures"] = json::object();
   for (const auto& f : s.component_figures) j["component_figures"][f.component][f.name] = f.value;
-  std::ofstream f(path);
-  f << j.dump(2) << '\n';
+  // Written whole or not at all: to a temporary, then renamed over the old one.
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << j.dump(2) << '\n';
+    f.close();
+    if (!f) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw SimulationError(path + ": cannot write the summary (" + std::strerror(errno) + ")");
+    }
+  }
+  std::filesystem::rename(tmp, path);
 }
 
 }  // namespace flumen

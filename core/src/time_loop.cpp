@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -368,7 +369,13 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   constexpr double kProbeFlushSeconds = 2.0;
   auto last_probe_flush = Clock::now();
   auto flush_probes = [&]() {
-    for (auto& f : probe_files_) f->flush();
+    for (std::size_t k = 0; k < probe_files_.size(); ++k) {
+      probe_files_[k]->flush();
+      if (!*probe_files_[k])
+        throw SimulationError(
+            (fs::path(out) / "probes" / (probe_outputs_[k].first + ".csv")).string() +
+            ": cannot write the probe's rows (" + std::strerror(errno) + ")");
+    }
     last_probe_flush = Clock::now();
   };
   auto write_frame = [&]() {
@@ -463,7 +470,11 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
       guard();
       run_phase(Phase::observe, time_);
       if (frame_interval_ > 0 && time_ >= next_frame_ * (1 - 1e-9)) {
-        write_frame();
+        try {
+          write_frame();
+        } catch (const SimulationError& e) {
+          throw SimulationError(when() + ": " + e.what());
+        }
         while (next_frame_ <= time_ * (1 + 1e-9)) next_frame_ += frame_interval_;
       } else if (seconds_since(last_probe_flush) >= kProbeFlushSeconds) {
         flush_probes();
@@ -479,7 +490,11 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
                            seconds_since(last_checkpoint) >= options.checkpoint_wall_interval;
       if (options.write_output && (by_time || by_wall || stop)) {
         const auto t0 = Clock::now();
-        write_checkpoint(checkpoint, options.invocation);
+        try {
+          write_checkpoint(checkpoint, options.invocation);
+        } catch (const SimulationError& e) {
+          throw SimulationError(when() + ": " + e.what());
+        }
         s.checkpoint = checkpoint;
         last_checkpoint = Clock::now();
         output_seconds += seconds_since(t0);
@@ -503,7 +518,11 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
     fail(std::current_exception());
   }
   s.wall_seconds = seconds_since(wall0);
-  flush_probes();
+  try {
+    flush_probes();
+  } catch (...) {
+    fail(std::current_exception());
+  }
   s.steps = step_;
   s.end_time = time_;
   s.particles = particles_.size();
@@ -576,7 +595,20 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
                      constants_,
                      eos_->reference_sound_speed()};
     for (const auto& l : libraries_) d.libraries.push_back(l->path);
-    write_summary_json((fs::path(out) / "summary.json").string(), s, d);
+    try {
+      write_summary_json((fs::path(out) / "summary.json").string(), s, d);
+    } catch (const std::exception& e) {
+      if (!failure) throw;
+      // The first cause stays the message (a full disk fails both).
+      std::string first = "unknown exception";
+      try {
+        std::rethrow_exception(failure);
+      } catch (const std::exception& x) {
+        first = x.what();
+      } catch (...) {
+      }
+      throw SimulationError(first + "; " + e.what());
+    }
   }
   if (failure) std::rethrow_exception(failure);
   return s;

@@ -1,6 +1,7 @@
 // VTK XML PolyData writer (binary arrays, base64 inline, UInt32 size headers).
 #include "vtk_writer.hpp"
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -96,7 +97,13 @@ void write_vtp_frame(const std::string& path, const ParticleStore<D>& p, double 
     data_array(out, "Int64", "connectivity", 1, conn);
     data_array(out, "Int64", "offsets", 1, offs);
     out << "      </Verts>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
-    if (!out) throw SimulationError(path + ": write failed (disk full?)");
+    out.close();
+    if (!out) {
+      const std::string reason = std::strerror(errno);
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);  // no partial frame is left to fill the disk
+      throw SimulationError(path + ": cannot write the frame (" + reason + ")");
+    }
   }
   std::filesystem::rename(tmp, path);
 }
@@ -116,7 +123,13 @@ void PvdCollection::write() const {
     for (const auto& [t, f] : frames_)
       out << "    <DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\"" << f << "\"/>\n";
     out << "  </Collection>\n</VTKFile>\n";
-    if (!out) throw SimulationError(tmp + ": write failed (disk full?)");
+    out.close();
+    if (!out) {
+      const std::string reason = std::strerror(errno);
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw SimulationError(path_ + ": cannot write the collection (" + reason + ")");
+    }
   }
   std::filesystem::rename(tmp, path_);
 }

@@ -178,5 +178,33 @@ TEST(Checkpoint, AChangedSceneIsRefused) {
   expect_refused(out, "the scene has changed since the checkpoint");
 }
 
+// A full disk (a 12 MB tmpfs: the piston's checkpoint is 4.4 MB, a frame 0.48 MB) stops
+// the run with exit 3 and the system's reason, keeps the last whole checkpoint, and
+// leaves no partial file; the folder, copied to a disk with room, resumes to the
+// uninterrupted run's state. Needs the right to mount a tmpfs (root, as in CI).
+TEST(Checkpoint, AFullDiskStopsTheRunAndKeepsTheLastCheckpoint) {
+  test::TempDir mount_point, copy, full;
+  const std::string mnt = mount_point.path().string();
+  if (std::system(("mount -t tmpfs -o size=12m tmpfs " + mnt + " 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs here (needs root): a full disk is not tested";
+  struct Unmount {
+    std::string dir;
+    ~Unmount() { (void)std::system(("umount " + dir).c_str()); }
+  } unmount{mnt};
+  const std::string run = "run " + kPiston + " --set output.frame_interval=0.005" + kShort;
+  const auto r = run_flumen(run + " --out " + mnt + "/run --checkpoint-interval 0.01");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("No space left on device"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("run stopped: step "), std::string::npos) << r.output;
+  for (const auto& e : fs::recursive_directory_iterator(mnt + "/run"))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  ASSERT_TRUE(fs::exists(mnt + "/run/checkpoint.bin"));
+  fs::copy(mnt + "/run", copy.path(), fs::copy_options::recursive);
+  ASSERT_EQ(run_flumen(run + " --out " + full.path().string()).exit_code, 0);
+  const auto resumed = run_flumen("resume " + copy.path().string() + " --log-level warn");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_EQ(summary(copy)["state_hash"], summary(full)["state_hash"]);
+}
+
 }  // namespace
 }  // namespace flumen
