@@ -11,6 +11,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(FLUMEN_BUILD_TESTS "Build the test suite" ON)
+# libFuzzer targets (clang only; tools/fuzz.sh configures and runs them).
+option(FLUMEN_BUILD_FUZZERS "Build the fuzz targets (needs clang)" OFF)
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -33,6 +35,10 @@ add_subdirectory(core)
 add_subdirectory(apps)
 include(cmake/FlumenPlugin.cmake)
 add_subdirectory(plugins)
+
+if(FLUMEN_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 
 if(FLUMEN_BUILD_TESTS)
   enable_testing()

@@ -76,7 +76,8 @@ flumen_add_plugin(flumen_test_throwing SOURCES plugins/throwing_plugin.cpp
 
 flumen_test(cli_tests unit 2 unit/cli_errors_test.cpp unit/cli_commands_test.cpp unit/geometry_test.cpp
   unit/plugin_errors_test.cpp unit/output_fields_test.cpp unit/instances_test.cpp
-  unit/checkpoint_test.cpp unit/study_reliability_test.cpp unit/open_boundary_test.cpp)
+  unit/checkpoint_test.cpp unit/study_reliability_test.cpp unit/open_boundary_test.cpp
+  unit/fuzz_regression_test.cpp)
 add_dependencies(cli_tests flumen_test_wrong_abi flumen_test_throwing)
 # The checkpoint test rewrites checkpoint headers with the core's own reader and writer.
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

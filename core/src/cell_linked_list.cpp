@@ -24,7 +24,9 @@ void CellLinkedList<D>::configure(const Vec<D>& lower, const Vec<D>& upper, doub
     period_[k] = period[k];
     if (periodic_[k]) {
       // Cells tile the period exactly; the 3-cell stencil needs three distinct cells.
-      n_[k] = static_cast<int>(std::floor(period[k] / cell_size * (1 + 1e-12)));
+      const double n = std::floor(period[k] / cell_size * (1 + 1e-12));
+      if (!(n < 4e8)) throw InputError("periodic axis: more than 4e8 cells along it");
+      n_[k] = static_cast<int>(n);
       if (n_[k] < 3)
         throw InputError("periodic axis " + std::string(1, "xyz"[k]) + ": the period " +
                          std::to_string(period[k]) + " m must be at least 3 kernel supports (" +
@@ -32,7 +34,12 @@ void CellLinkedList<D>::configure(const Vec<D>& lower, const Vec<D>& upper, doub
       inv_cell_[k] = n_[k] / period[k];
     } else {
       inv_cell_[k] = 1.0 / cell_size;
-      n_[k] = std::max(1, static_cast<int>(std::ceil((upper[k] - lower[k]) * inv_cell_[k])));
+      const double n = std::ceil((upper[k] - lower[k]) * inv_cell_[k]);
+      if (!(n < 4e8))  // also a NaN; the cast below would be undefined
+        throw InputError(
+            "domain of more than 4e8 cells along an axis is too large for the cell "
+            "list: shrink the domain box");
+      n_[k] = std::max(1, static_cast<int>(n));
     }
     cells *= n_[k];
   }

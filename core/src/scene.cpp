@@ -229,7 +229,11 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   if (!in) throw InputError(path + ": cannot open scene file (does it exist?)");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  return parse_scene(buffer.str(), path, overrides);
+}
+
+Scene parse_scene(const std::string& text, const std::string& path,
+                  const std::vector<std::string>& overrides) {
   Scene scene;
   scene.file = path;
   try {

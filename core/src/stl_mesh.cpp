@@ -40,7 +40,10 @@ bool ray_hits(const Triangle& tri, const Eigen::Vector3d& o, const Eigen::Vector
 std::vector<Triangle> read_stl(const std::string& path, double scale) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open STL file");
-  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  return parse_stl(std::string((std::istreambuf_iterator<char>(in)), {}), path, scale);
+}
+
+std::vector<Triangle> parse_stl(const std::string& bytes, const std::string& path, double scale) {
   std::vector<Triangle> mesh;
   std::uint32_t count = 0;
   if (bytes.size() >= 84) std::memcpy(&count, bytes.data() + 80, 4);

@@ -18,6 +18,9 @@ struct Triangle {
 // Throws InputError naming the file for unreadable or empty files and for degenerate
 // triangles (area below 1e-12 of the squared bounding-box diagonal).
 std::vector<Triangle> read_stl(const std::string& path, double scale = 1.0);
+// The same for the bytes of an STL file (`path` names it in messages).
+std::vector<Triangle> parse_stl(const std::string& bytes, const std::string& path,
+                                double scale = 1.0);
 
 // Number of edges used by other than exactly two triangles (0 for a closed mesh);
 // vertices closer than 1e-9 of the bounding-box diagonal are the same vertex.

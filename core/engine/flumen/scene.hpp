@@ -21,6 +21,10 @@ struct Scene {
 // the form "a.b.0.c=value" or "/a/b/0/c=value" (value parsed as JSON, else a string),
 // and checks the top-level keys and the core sections.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+// The same for the text of a scene file; `path` names it in messages and is the folder
+// that relative file names in the scene are taken from.
+Scene parse_scene(const std::string& text, const std::string& path,
+                  const std::vector<std::string>& overrides = {});
 
 // Validates a JSON object against a schema: unknown keys, types, ranges and choices.
 // `path` is the JSON pointer of the block; `owner` names the component in messages.
