@@ -267,6 +267,14 @@ int cmd_resume(const Options& o) {
   if (!o.sets.empty() || !o.out.empty())
     throw InputError("resume continues the run as it was: --set and --out are not allowed");
   const nlohmann::json inv = nlohmann::json::parse(checkpoint_invocation(checkpoint));
+  if (std::ifstream summary{std::filesystem::path(o.target) / "summary.json"}) {
+    try {
+      if (nlohmann::json::parse(summary).value("status", "") == "completed")
+        throw InputError(o.target + ": the run completed (summary.json); nothing to resume");
+    } catch (const nlohmann::json::exception&) {
+      // an unreadable summary (a crash while writing it): resume
+    }
+  }
   Options run = o;
   run.target = inv.at("scene").get<std::string>();
   run.sets = inv.at("sets").get<std::vector<std::string>>();

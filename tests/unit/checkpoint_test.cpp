@@ -163,6 +163,9 @@ TEST(Checkpoint, CheckpointsOfAnotherBuildOrPluginAbiAreRefused) {
   write_checkpoint_file(file, other, payload);
   expect_refused(dir, "written with plugin ABI " + std::to_string(header.plugin_abi - 1));
   write_checkpoint_file(file, header, payload);
+  // The run in the folder completed: there is nothing to resume.
+  expect_refused(dir, ": the run completed (summary.json); nothing to resume");
+  fs::remove(dir.file("summary.json"));
   EXPECT_EQ(run_flumen("resume " + dir.path().string() + " --log-level warn").exit_code, 0);
 }
 
@@ -175,6 +178,7 @@ TEST(Checkpoint, AChangedSceneIsRefused) {
   auto j = nlohmann::json::parse(test::read_text(scene));
   j["fluid"]["density"] = 998.0;
   test::write_text(scene, j.dump(2));
+  fs::remove(out.file("summary.json"));  // as if the run had been killed
   expect_refused(out, "the scene has changed since the checkpoint");
 }
 
