@@ -327,8 +327,9 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
         std::unique_ptr<std::ofstream> f;
         if (resumed_) {
           // The file as it was at the checkpoint: rows written after it are cut.
+          const std::string& probe = name;  // (a structured binding is not captured)
           const auto kept = std::find_if(probe_bytes_.begin(), probe_bytes_.end(),
-                                         [&](const auto& p) { return p.first == name; });
+                                         [&](const auto& p) { return p.first == probe; });
           if (kept == probe_bytes_.end())
             throw InputError(checkpoint + ": holds no probe '" + name + "'");
           if (!fs::exists(path) || fs::file_size(path) < kept->second)
