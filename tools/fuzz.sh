@@ -34,6 +34,9 @@ for target in scene stl; do
   ./build-fuzz/bin/${target}_fuzzer -runs="$runs" -timeout=10 -rss_limit_mb=4096 \
     -max_len=$([[ $target == scene ]] && echo 16384 || echo 65536) \
     -artifact_prefix=build-fuzz/artifacts/${target}- -print_final_stats=1 \
-    build-fuzz/corpus/$target 2>&1 | tail -20
+    build-fuzz/corpus/$target > build-fuzz/${target}_fuzzer.log 2>&1 ||
+    { grep -B2 -A30 -m1 "not an InputError\|ERROR:\|runtime error\|deadly signal\|timeout" \
+        build-fuzz/${target}_fuzzer.log; echo "fuzz.sh: ${target}_fuzzer failed (build-fuzz/${target}_fuzzer.log)"; exit 1; }
+  grep "^stat::\|^Done" build-fuzz/${target}_fuzzer.log
   echo "fuzz.sh: ${target}_fuzzer: $runs executions without a failure in $(($(date +%s) - start)) s"
 done

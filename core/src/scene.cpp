@@ -245,6 +245,12 @@ Scene parse_scene(const std::string& text, const std::string& path,
     if (auto k = what.find("parse error"); k != std::string::npos) what = what.substr(k);
     throw InputError(path + ":" + std::to_string(line) + ":" + std::to_string(col) +
                      ": malformed JSON: " + what);
+  } catch (const json::exception& e) {
+    // Valid syntax the parser cannot hold, e.g. a number beyond the range of a double
+    // (1e999; found by fuzz/scene_fuzzer, tests/data/fuzz/scene/number_overflow.json).
+    std::string what = e.what();
+    if (auto k = what.find("] "); k != std::string::npos) what = what.substr(k + 2);
+    throw InputError(path + ": malformed JSON: " + what);
   }
   if (!scene.root.is_object())
     throw InputError(scene_error(path, "", "the scene must be a JSON object"));
