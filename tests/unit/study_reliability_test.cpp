@@ -146,12 +146,7 @@ TEST(StudyReliability, AStoppedStudyResumesItsRuns) {
                   {"output", "out"}}
                  .dump());
   const std::string frame = dir.file("out/runs/p000_0.2/rep0/frames/frame_000001.vtp");
-  const std::string cmd = std::string("FLUMEN_PLUGIN_PATH= ") + FLUMEN_BINARY + " study " + study +
-                          " --no-plots >/dev/null 2>&1 & pid=$!; n=0; while [ ! -e " + frame +
-                          " ] && kill -0 $pid 2>/dev/null && [ $n -lt 12000 ]; do sleep 0.01;" +
-                          " n=$((n+1)); done; kill -INT $pid; wait $pid";
-  const int status = std::system(("sh -c '" + cmd + "'").c_str());
-  ASSERT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 130);
+  ASSERT_EQ(test::run_then_signal("study " + study + " --no-plots", frame, SIGINT, 0.0), 130);
   const auto stopped = test::read_json(dir.file("out/runs/p000_0.2/rep0/summary.json"));
   ASSERT_EQ(stopped["status"], "interrupted");
   const auto r = test::run_flumen("study " + study + " --no-plots");
