@@ -1,8 +1,6 @@
 // Cell-linked-list binning (counting sort) and neighbour-pair construction.
 #include "flumen/cell_linked_list.hpp"
 
-#include <tbb/enumerable_thread_specific.h>
-
 #include <cmath>
 
 #include "flumen/error.hpp"
@@ -106,7 +104,7 @@ void CellLinkedList<D>::find_neighbours(std::span<const Vec<D>> x, double radius
   const std::uint32_t* const order = order_.data();
   out.offset.resize(n + 1);
   out.offset[0] = 0;
-  tbb::parallel_for(std::size_t(0), n_blocks, [&](std::size_t b) {
+  for_each_task(n_blocks, [&](std::size_t b) {
     const std::size_t end = std::min(n, (b + 1) * kBlock);
     for (std::size_t i = b * kBlock; i < end; ++i) {
       std::uint32_t count = 0;
@@ -145,7 +143,7 @@ void CellLinkedList<D>::find_neighbours(std::span<const Vec<D>> x, double radius
     std::vector<double>().swap(out.frozen);
     out.frozen.resize((pairs + pairs / 8) * D);
   }
-  tbb::parallel_for(std::size_t(0), n_blocks, [&](std::size_t b) {
+  for_each_task(n_blocks, [&](std::size_t b) {
     // Every candidate is written to a local buffer and kept by advancing the cursor by
     // the test's outcome (no branch); full buffers and each particle's end flush it.
     constexpr std::uint32_t kBuffer = 256;
@@ -201,7 +199,7 @@ void CellLinkedList<D>::refresh_pairs(std::span<const Vec<D>> x, const Kernel& k
   const std::size_t n = x.size();
   const std::size_t n_blocks = (n + kBlock - 1) / kBlock;
   const bool keep_displacements = !nl.frozen.empty();
-  tbb::parallel_for(std::size_t(0), n_blocks, [&](std::size_t b) {
+  for_each_task(n_blocks, [&](std::size_t b) {
     const std::size_t end = std::min(n, (b + 1) * kBlock);
     for (std::size_t i = b * kBlock; i < end; ++i)
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {

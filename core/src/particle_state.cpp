@@ -1,8 +1,6 @@
 // Guards, conservation sums, state hash and snapshot of a particle store.
 #include "particle_state.hpp"
 
-#include <tbb/parallel_reduce.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -56,14 +54,7 @@ void check_particles(const ParticleStore<D>& particles, const DomainBox<D>& doma
         return true;
     return false;
   };
-  const std::size_t first = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n, kParticleGrain), n,
-      [&](const tbb::blocked_range<std::size_t>& r, std::size_t m) {
-        for (std::size_t i = r.begin(); i != r.end() && i < m; ++i)
-          if (bad(i)) return std::min(m, i);
-        return m;
-      },
-      [](std::size_t a, std::size_t b) { return std::min(a, b); });
+  const std::size_t first = reduce_first(n, bad);
   if (first == n) return;
   const std::size_t i = first;
   std::ostringstream os;
