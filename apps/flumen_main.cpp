@@ -319,6 +319,8 @@ int cmd_bench(const Options& o) {
   std::printf("  wall time                    %.3f s\n", s.wall_seconds);
   std::printf("  neighbours per particle      %.1f (list pairs, including the skin)\n",
               s.neighbours_per_particle);
+  std::printf("  neighbour list               %.0f B per particle\n",
+              s.neighbour_list_bytes_per_particle);
   std::printf("  particle-steps per second    %.4g\n", s.particle_steps_per_second);
   std::printf("  ns per particle per step     %.1f\n", ns);
   // The staggered scheme's two half evaluations per sub-step count as two here.

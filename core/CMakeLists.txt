@@ -10,6 +10,7 @@ configure_file(include/flumen/version.hpp.in "${PROJECT_BINARY_DIR}/include/flum
 add_library(flumen_sdk SHARED
   src/cell_linked_list.cpp
   src/component.cpp
+  src/kernel_row.cpp
   src/log.cpp
   src/parameters.cpp
   src/particle_store.cpp

@@ -87,7 +87,7 @@ flumen_test(regression_tests regression 50 regression/dambreak2d_test.cpp regres
   regression/dambreak_buchner_test.cpp regression/still_water3d_test.cpp regression/viscous_flow_test.cpp
   regression/momentum_conservation_test.cpp regression/taylor_green_test.cpp
   regression/gradient_correction_test.cpp regression/moving_objects_test.cpp
-  regression/fused_fluid_pass_test.cpp)
+  regression/fused_fluid_pass_test.cpp regression/kernel_values_test.cpp)
 flumen_test(stability_tests stability 100 stability/stability_test.cpp)
 
 # Out-of-tree plugin: install the core to a temporary prefix, build examples/ against it.

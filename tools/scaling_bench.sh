@@ -7,12 +7,15 @@
 # Wendland C2 at h = 1.3 dp, kick-drift-kick velocity Verlet and the neighbour list rebuilt
 # at every step (neighbour_skin 0): one list build and one rate evaluation per step at
 # every size, so that the figures compare. Prints one line per run; docs/performance.md.
-# usage: tools/scaling_bench.sh [build/bin/flumen] [steps_2d_scale]
+# usage: [KERNEL_VALUES=stored|computed] [ONLY=label] tools/scaling_bench.sh [build/bin/flumen]
+#   KERNEL_VALUES: discretisation.kernel_values (default stored);
+#   ONLY: run only the sizes whose label is this (2D-box, 3D-box, 2D or 3D).
 set -euo pipefail
 flumen=${1:-build/bin/flumen}
 common=(--set 'integrator={"type":"integrator.velocity_verlet","predict":true,"cfl":0.25}'
         --set discretisation.neighbour_skin=0
-        --set discretisation.smoothing_ratio=1.3)
+        --set discretisation.smoothing_ratio=1.3
+        --set discretisation.kernel_values="${KERNEL_VALUES:-stored}")
 fused='[{"type":"fluid.wcsph","alpha":0.02,"delta":0.1},{"type":"boundary.dummy"}]'
 run() {  # label scene spacing steps threads
   local out walls=()
@@ -40,5 +43,6 @@ for size in "2D-box configs/benchmarks/periodic_box2d.json 0.0096 400" \
             "3D configs/still_water3d.json 0.0117 20" \
             "3D configs/still_water3d.json 0.0054 4"; do
   read -r label scene dp steps <<<"$size"
+  [[ -z ${ONLY:-} || $label == "$ONLY" ]] || continue
   for threads in 1 2; do run "$label" "$scene" "$dp" "$steps" "$threads"; done
 done

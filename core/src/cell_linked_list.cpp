@@ -70,6 +70,18 @@ void CellLinkedList<D>::build(std::span<const Vec<D>> x) {
 namespace {
 // Fixed blocks (independent of the thread count), so results are deterministic.
 constexpr std::size_t kBlock = 512;
+
+// The list's renewal: the positions its values are computed from, and what computes them.
+template <int D>
+void renew(std::span<const Vec<D>> x, const Kernel& kernel, double h, NeighbourList& nl) {
+  nl.positions.resize(x.size() * D);
+  for_each_particle(x.size(), [&](std::size_t i) {
+    for (int a = 0; a < D; ++a) nl.positions[D * i + a] = x[i][a];
+  });
+  nl.dimension = D;
+  nl.kernel = &kernel;
+  nl.h = h;
+}
 }  // namespace
 
 template <int D>
@@ -123,15 +135,23 @@ void CellLinkedList<D>::find_neighbours(std::span<const Vec<D>> x, double radius
   });
   for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
   const std::size_t pairs = out.offset[n];
+  // A list that keeps only its pairs holds no kernel values (KernelRow computes them).
+  const bool store_kernel = !out.computed_kernel_values;
+  renew<D>(x, kernel, h, out);
+  if (!store_kernel && !out.w.empty()) {
+    std::vector<double>().swap(out.w);
+    std::vector<double>().swap(out.f);
+  }
   if (out.j.size() < pairs) {
     // Grow by 1/8 beyond the need, so that a run settles to no allocation per step. The
     // old arrays are freed first (their contents are rewritten below): growing in place
     // would hold old and new at once, the run's peak memory.
     const std::size_t cap = pairs + pairs / 8;
-    for (auto* v : {&out.w, &out.f}) {
-      std::vector<double>().swap(*v);
-      v->resize(cap);
-    }
+    if (store_kernel)
+      for (auto* v : {&out.w, &out.f}) {
+        std::vector<double>().swap(*v);
+        v->resize(cap);
+      }
     std::vector<std::uint32_t>().swap(out.j);
     out.j.resize(cap);
     if (periodic) std::vector<std::uint8_t>().swap(out.image);
@@ -160,7 +180,7 @@ void CellLinkedList<D>::find_neighbours(std::span<const Vec<D>> x, double radius
         for (std::uint32_t t = 0; t < c; ++t, ++k) {
           const std::uint32_t q = cand_q[t];
           out.j[k] = order[q];
-          out.w[k] = std::sqrt(cand_r2[t]);
+          if (store_kernel) out.w[k] = std::sqrt(cand_r2[t]);
           if (periodic) out.image[k] = cand_image[t];
           if (keep_displacements) {
             // As NeighbourList::displacement: x_i - x_j, then the image's shift.
@@ -185,6 +205,7 @@ void CellLinkedList<D>::find_neighbours(std::span<const Vec<D>> x, double radius
       });
       flush();
     }
+    if (!store_kernel) return;
     const std::size_t p0 = out.offset[b * kBlock], p1 = out.offset[end];
     // r is read from w and overwritten element by element (allowed by Kernel::evaluate).
     kernel.evaluate(std::span<const double>(out.w.data() + p0, p1 - p0), h,
@@ -199,6 +220,9 @@ void CellLinkedList<D>::refresh_pairs(std::span<const Vec<D>> x, const Kernel& k
   const std::size_t n = x.size();
   const std::size_t n_blocks = (n + kBlock - 1) / kBlock;
   const bool keep_displacements = !nl.frozen.empty();
+  renew<D>(x, kernel, h, nl);
+  // Kernel values computed by the stages: only kept displacements need renewing.
+  if (nl.computed_kernel_values && !keep_displacements) return;
   for_each_task(n_blocks, [&](std::size_t b) {
     const std::size_t end = std::min(n, (b + 1) * kBlock);
     for (std::size_t i = b * kBlock; i < end; ++i)
@@ -209,8 +233,9 @@ void CellLinkedList<D>::refresh_pairs(std::span<const Vec<D>> x, const Kernel& k
           for (int a = 0; a < D; ++a) d[a] += nl.shift[nl.image[k]][a];
         if (keep_displacements)
           for (int a = 0; a < D; ++a) nl.frozen[D * k + a] = d[a];
-        nl.w[k] = d.norm();
+        if (!nl.computed_kernel_values) nl.w[k] = d.norm();
       }
+    if (nl.computed_kernel_values) return;
     const std::size_t p0 = nl.offset[b * kBlock], p1 = nl.offset[end];
     // r is read from w and overwritten element by element (allowed by Kernel::evaluate).
     kernel.evaluate(std::span<const double>(nl.w.data() + p0, p1 - p0), h,

@@ -77,7 +77,7 @@ void SimulationImpl<D>::write_checkpoint(const std::string& path, const std::str
 
   a.u64(list_stale_);
   a.array(reference_positions_);
-  a.array(refresh_positions_);
+  a.array(neighbours_.positions);
   a.array(neighbours_.offset);
   a.array(neighbours_.j);
   a.array(neighbours_.w);
@@ -162,7 +162,7 @@ void SimulationImpl<D>::restore(const std::string& file) {
 
   list_stale_ = a.u64() != 0;
   reference_positions_ = a.array<Vec<D>>();
-  refresh_positions_ = a.array<Vec<D>>();
+  neighbours_.positions = a.array<double>();
   neighbours_.offset = a.array<std::uint32_t>();
   neighbours_.j = a.array<std::uint32_t>();
   neighbours_.w = a.array<double>();

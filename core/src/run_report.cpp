@@ -72,6 +72,7 @@ void write_summary_json(const std::string& path, const RunSummary& s, const RunD
   j["time_step_decided_by"] = json::object();
   for (const auto& [name, count] : s.time_step_decisions) j["time_step_decided_by"][name] = count;
   j["neighbours_per_particle"] = s.neighbours_per_particle;
+  j["neighbour_list_bytes_per_particle"] = s.neighbour_list_bytes_per_particle;
   j["end_time"] = s.end_time;
   j["wall_time_s"] = s.wall_seconds;
   j["particle_steps_per_second"] = s.particle_steps_per_second;

@@ -24,6 +24,11 @@ const Schema& discretisation_schema() {
           "Verlet skin of the neighbour list, in units of h; the list is rebuilt when a particle "
           "has moved skin/2; 0: rebuild at every rate evaluation",
           0, 2.0),
+      choice("kernel_values", "stored", {"stored", "computed"},
+             "stored: the neighbour list keeps W and F of each pair (20 bytes a pair with j), "
+             "renewed with the list; computed: it keeps only j (4 bytes a pair) and each pair "
+             "stage computes W and F from r, a kernel evaluation per pair per stage (same "
+             "results; less memory, for large 3D runs)"),
   };
   return s;
 }

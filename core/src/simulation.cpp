@@ -270,6 +270,12 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
                                      "particle at " + format_vec<D>(particles_.position()[i]) +
                                          " lies outside the domain; enlarge it"));
   skin_ = disc.number("neighbour_skin") * constants_.smoothing_length;
+  // What the list computes its kernel values with (set here too, so that a list restored
+  // from a checkpoint has them before its first renewal).
+  neighbours_.computed_kernel_values = disc.string("kernel_values") == "computed";
+  neighbours_.kernel = kernel_.get();
+  neighbours_.h = constants_.smoothing_length;
+  neighbours_.dimension = D;
   try {
     cells_.configure(domain_lo_, domain_hi_, constants_.support_radius + skin_, constants_.period);
   } catch (const InputError& e) {

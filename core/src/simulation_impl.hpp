@@ -139,7 +139,6 @@ class SimulationImpl final : public Simulation {
   long step_ = 0;
   // Verlet list: positions at the last build, skin (m), and whether indices changed.
   std::vector<Vec<D>> reference_positions_;
-  std::vector<Vec<D>> refresh_positions_;  // at the last kernel-value renewal
   double skin_ = 0;
   bool list_stale_ = true;
   long list_builds_ = 0, evaluations_ = 0;

@@ -205,7 +205,6 @@ void SimulationImpl<D>::evaluate_rates(double time, bool frozen, RateTerms terms
   } else {
     CellLinkedList<D>::refresh_pairs(x, *kernel_, constants_.smoothing_length, neighbours_);
   }
-  if (!keep && neighbours_.frozen.empty()) refresh_positions_.assign(x.begin(), x.end());
   neighbour_seconds_ += seconds_since(t0);
   run_phase(Phase::state, time, terms);
   run_phase(Phase::rates, time, terms);
@@ -260,10 +259,10 @@ void SimulationImpl<D>::freeze_pair_geometry() {
   // x_ij as it was when w and f were computed (the positions of the last renewal).
   auto& nl = neighbours_;
   nl.frozen.resize(nl.pair_count() * D);
-  const std::span<const Vec<D>> x0(refresh_positions_.data(), refresh_positions_.size());
-  for_each_particle(x0.size(), [&](std::size_t i) {
+  const double* const x0 = nl.positions.data();
+  for_each_particle(nl.positions.size() / D, [&](std::size_t i) {
     for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-      Vec<D> d = x0[i] - x0[nl.j[k]];
+      Vec<D> d = Eigen::Map<const Vec<D>>(x0 + D * i) - Eigen::Map<const Vec<D>>(x0 + D * nl.j[k]);
       if (!nl.image.empty() && nl.image[k] != NeighbourList::kSameImage)
         for (int a = 0; a < D; ++a) d[a] += nl.shift[nl.image[k]][a];
       for (int a = 0; a < D; ++a) nl.frozen[D * k + a] = d[a];
@@ -533,6 +532,14 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
       s.wall_seconds > 0 ? s.particles * double(s.steps) / s.wall_seconds : 0;
   s.neighbours_per_particle =
       particles_.size() ? double(neighbours_.pair_count()) / particles_.size() : 0;
+  {
+    const auto& nl = neighbours_;
+    const double bytes =
+        4.0 * (nl.offset.capacity() + nl.j.capacity()) +
+        8.0 * (nl.w.capacity() + nl.f.capacity() + nl.frozen.capacity() + nl.positions.capacity()) +
+        nl.image.capacity();
+    s.neighbour_list_bytes_per_particle = particles_.size() ? bytes / particles_.size() : 0;
+  }
   s.mass_start = mass_start_;
   s.energy_start = energy_start_;
   s.min_dt = min_dt_;

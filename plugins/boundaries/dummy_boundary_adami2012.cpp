@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "boundaries.hpp"
+#include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 
 namespace flumen {
@@ -48,10 +49,11 @@ class DummyBoundaryAdami2012 final : public Component<D> {
       if (kind[w] != kWall) return;
       double sum_w = 0, sum_p = 0;
       Vec<D> sum_rx = Vec<D>::Zero();
+      const KernelRow kv(nl, w);
       for (std::size_t k = nl.begin(w); k < nl.end(w); ++k) {
         const std::uint32_t f = nl.j[k];
         if (kind[f] != kFluid) continue;
-        const double W = nl.w[k];
+        const double W = kv.w(k);
         sum_w += W;
         sum_p += p[f] * W;
         sum_rx += (rho[f] * W) * nl.displacement(x, w, k);

@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "boundaries.hpp"
+#include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 
 namespace flumen {
@@ -45,10 +46,11 @@ class DynamicBoundaryCrespo2007 final : public Component<D> {
       for_each_particle(c.size(), [&](std::size_t i) {
         if (kind[i] != kWall) return;
         double sum = 0;
+        const KernelRow kv(nl, i);
         for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
           const std::uint32_t j = nl.j[k];
           if (kind[j] != kFluid) continue;
-          sum += m[j] * (u[i] - u[j]).dot(nl.displacement(x, i, k)) * nl.f[k];
+          sum += m[j] * (u[i] - u[j]).dot(nl.displacement(x, i, k)) * kv.f(k);
         }
         drho[i] += sum;
       });

@@ -13,6 +13,7 @@
 
 #include "boundaries.hpp"
 #include "flumen/error.hpp"
+#include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 #include "semi_analytic_wendland2d.hpp"
 #include "semi_analytic_wendland3d.hpp"
@@ -474,9 +475,10 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
         // 2 (p_a/rho_a^2) P sum_b m_b grad W_ab: along the wall normals the particle sum
         // becomes the difference form (see the class comment).
         Vec<D> discrete = Vec<D>::Zero();
+        const KernelRow kv(nl, a);
         for (std::size_t k = nl.begin(a); k < nl.end(a); ++k) {
           const std::uint32_t b = nl.j[k];
-          if (kind[b] == kFluid) discrete += (m[b] * nl.f[k]) * nl.displacement(x, a, k);
+          if (kind[b] == kFluid) discrete += (m[b] * kv.f(k)) * nl.displacement(x, a, k);
         }
         // Along each wall-normal direction v (eigenvectors of M with eigenvalues above
         // 1e-3 of the largest) the discrete v.sum_b V_b grad W_ab replaces v.grad gamma,

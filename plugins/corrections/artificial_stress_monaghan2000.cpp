@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "corrections.hpp"
+#include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 
 namespace flumen {
@@ -61,11 +62,12 @@ class ArtificialStressMonaghan2000 final : public Component<D> {
     for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       Vec<D> sum = Vec<D>::Zero();
+      const KernelRow kv(nl, i);
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
         const std::uint32_t j = nl.j[k];
         if (kind[j] != kFluid) continue;
-        const double f = std::pow(nl.w[k] * inv_w_dp_, n_);
-        sum += (m[j] * (R[i] + R[j]) * f * nl.f[k]) * nl.displacement(x, i, k);
+        const double f = std::pow(kv.w(k) * inv_w_dp_, n_);
+        sum += (m[j] * (R[i] + R[j]) * f * kv.f(k)) * nl.displacement(x, i, k);
       }
       a[i] -= sum;
     });

@@ -4,6 +4,7 @@
 
 #include "corrections.hpp"
 #include "flumen/error.hpp"
+#include "flumen/kernel_row.hpp"
 #include "kernel_gradient_correction.hpp"
 
 namespace flumen {
@@ -72,12 +73,13 @@ class InterpolationProbe final : public Component<D> {
       const int edge = distance < band_ * h_;
       double value = f[i] * w0_ * V[i], weight = w0_ * V[i];
       Vec<D> plain = Vec<D>::Zero();
+      const KernelRow kv(nl, i);
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
         const std::uint32_t j = nl.j[k];
         if (kind[j] != kFluid) continue;
-        value += f[j] * nl.w[k] * V[j];
-        weight += nl.w[k] * V[j];
-        plain += (f[j] * V[j] * nl.f[k]) * nl.displacement(x, i, k);
+        value += f[j] * kv.w(k) * V[j];
+        weight += kv.w(k) * V[j];
+        plain += (f[j] * V[j] * kv.f(k)) * nl.displacement(x, i, k);
       }
       Vec<D> gradient = plain;
       if (estimator_ != "plain") {

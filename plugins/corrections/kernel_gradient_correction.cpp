@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <atomic>
 
+#include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 
 namespace flumen::corrections {
@@ -16,12 +17,13 @@ bool renormalisation_matrix(std::size_t i, std::span<const Vec<D>> x,
   using Matrix = Eigen::Matrix<double, D, D>;
   Matrix A = Matrix::Zero();
   std::size_t count = 0;
+  const KernelRow kv(nl, i);
   for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
     const std::uint32_t j = nl.j[k];
     if (!include.empty() && !include[j]) continue;
     const Vec<D> xij = nl.displacement(x, i, k);
-    A -= (volume[j] * nl.f[k]) * xij * xij.transpose();
-    count += nl.w[k] > 0;
+    A -= (volume[j] * kv.f(k)) * xij * xij.transpose();
+    count += kv.w(k) > 0;
   }
   if (count < min_neighbours || !(std::abs(A.determinant()) >= min_determinant)) return false;
   L = A.inverse();

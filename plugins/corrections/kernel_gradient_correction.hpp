@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <span>
 
+#include "flumen/kernel_row.hpp"
 #include "flumen/neighbour_list.hpp"
 #include "flumen/types.hpp"
 
@@ -39,10 +40,11 @@ Vec<D> corrected_gradient(std::size_t i, std::span<const Vec<D>> x, std::span<co
                           std::span<const std::uint8_t> include,
                           const Eigen::Matrix<double, D, D>& L) {
   Vec<D> g = Vec<D>::Zero();
+  const KernelRow kv(nl, i);
   for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
     const std::uint32_t j = nl.j[k];
     if (!include.empty() && !include[j]) continue;
-    g += ((f[j] - f[i]) * volume[j] * nl.f[k]) * nl.displacement(x, i, k);
+    g += ((f[j] - f[i]) * volume[j] * kv.f(k)) * nl.displacement(x, i, k);
   }
   return L * g;
 }

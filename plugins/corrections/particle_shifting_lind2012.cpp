@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "corrections.hpp"
+#include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 
 namespace flumen {
@@ -62,12 +63,13 @@ class ParticleShiftingLind2012 final : public Component<D> {
       if (kind[i] != kFluid) return;
       Vec<D> g = Vec<D>::Zero();
       double d = 0;
+      const KernelRow kv(nl, i);
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
         const std::uint32_t j = nl.j[k];
         const Vec<D> xij = nl.displacement(x, i, k);
         const double v = m[j] / rho[j];
-        g += (v * nl.f[k]) * xij;
-        d -= v * nl.f[k] * xij.squaredNorm();
+        g += (v * kv.f(k)) * xij;
+        d -= v * kv.f(k) * xij.squaredNorm();
       }
       grad[i] = g;
       div[i] = d;

@@ -2,6 +2,7 @@
 #include <vector>
 
 #include "corrections.hpp"
+#include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 
 namespace flumen {
@@ -43,11 +44,12 @@ class ShepardDensityFilter final : public Component<D> {
     for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       double sm = m[i] * w0_, sv = m[i] / rho[i] * w0_;
+      const KernelRow kv(nl, i);
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
         const std::uint32_t j = nl.j[k];
         if (kind[j] != kFluid) continue;
-        sm += m[j] * nl.w[k];
-        sv += m[j] / rho[j] * nl.w[k];
+        sm += m[j] * kv.w(k);
+        sv += m[j] / rho[j] * kv.w(k);
       }
       filtered_[i] = sm / sv;
     });

@@ -1,5 +1,6 @@
 // XSPH velocity smoothing for the particle motion (Monaghan 1989; seed eq. 36).
 #include "corrections.hpp"
+#include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 
 namespace flumen {
@@ -37,10 +38,11 @@ class XsphVelocitySmoothing final : public Component<D> {
     for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       Vec<D> sum = Vec<D>::Zero();
+      const KernelRow kv(nl, i);
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
         const std::uint32_t j = nl.j[k];
         if (kind[j] != kFluid) continue;
-        sum += (m[j] * nl.w[k] * 2 / (rho[i] + rho[j])) * (u[j] - u[i]);
+        sum += (m[j] * kv.w(k) * 2 / (rho[i] + rho[j])) * (u[j] - u[i]);
       }
       x[i] += scale * sum;
     });

@@ -1,6 +1,7 @@
 // Density diffusion (delta-SPH) in the continuity equation between fluid particles.
 #include <cmath>
 
+#include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 #include "flumen/registry.hpp"
 
@@ -48,13 +49,14 @@ class DensityDiffusion final : public Component<D> {
     for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       double sum = 0;
+      const KernelRow kv(nl, i);
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
         const std::uint32_t j = nl.j[k];
         if (kind[j] != kFluid) continue;
         const Vec<D> xij = nl.displacement(x, i, k);
         const double r2 = xij.squaredNorm();
         const double psi = rho[j] - rho[i] - hydro * xij[D - 1];
-        sum += psi * (-nl.f[k] * r2) / (r2 + eta2) * m[j] / rho[j];
+        sum += psi * (-kv.f(k) * r2) / (r2 + eta2) * m[j] / rho[j];
       }
       drho[i] += coef * sum;
     });

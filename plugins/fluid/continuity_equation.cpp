@@ -1,6 +1,7 @@
 // Continuity equation for fluid particles (seed eq. 31).
 #include "fluid_components.hpp"
 #include "flumen/gradient_correction.hpp"
+#include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 
 #include <optional>
@@ -59,12 +60,13 @@ class ContinuityEquation final : public Component<D> {
       Eigen::Matrix<double, D, D> Lt;
       if constexpr (Corrected) Lt = correction->matrix(i).transpose();
       double sum = 0;
+      const KernelRow kv(nl, i);
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
         const std::uint32_t j = nl.j[k];
         if (exclude_walls_ && kind[j] != kFluid) continue;
         Vec<D> uij = u[i] - u[j];
         if constexpr (Corrected) uij = Lt * uij;
-        const double uxw = uij.dot(nl.displacement(x, i, k)) * nl.f[k];
+        const double uxw = uij.dot(nl.displacement(x, i, k)) * kv.f(k);
         sum += density_ratio_ ? m[j] * uxw / rho[j] : m[j] * uxw;
       }
       drho[i] += density_ratio_ ? rho[i] * sum : sum;

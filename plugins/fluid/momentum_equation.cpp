@@ -1,6 +1,7 @@
 // Pressure term of the momentum equation for fluid particles (seed eq. 32).
 #include "fluid_components.hpp"
 #include "flumen/gradient_correction.hpp"
+#include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 
 #include <optional>
@@ -61,16 +62,17 @@ class MomentumEquation final : public Component<D> {
       if constexpr (Corrected) Li = correction->matrix(i);
       Vec<D> sum = Vec<D>::Zero();
       const double pi_term = p[i] / (rho[i] * rho[i]);
+      const KernelRow kv(nl, i);
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
         const std::uint32_t j = nl.j[k];
         if (exclude_walls_ && kind[j] != kFluid) continue;
         const double bracket =
             symmetric_ ? (p[i] + p[j]) / (rho[i] * rho[j]) : pi_term + p[j] / (rho[j] * rho[j]);
         if constexpr (Corrected)
-          sum += (0.5 * m[j] * bracket * nl.f[k]) *
+          sum += (0.5 * m[j] * bracket * kv.f(k)) *
                  ((Li + correction->matrix(j)) * nl.displacement(x, i, k));
         else
-          sum += (m[j] * bracket * nl.f[k]) * nl.displacement(x, i, k);
+          sum += (m[j] * bracket * kv.f(k)) * nl.displacement(x, i, k);
       }
       a[i] -= sum;
     });

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "fluid_components.hpp"
+#include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 
 namespace flumen::fluid {
@@ -117,7 +118,6 @@ class WeaklyCompressibleFluid final : public Component<D> {
     const auto& nl = c.neighbours;
     const std::uint32_t* const offset = nl.offset.data();
     const std::uint32_t* const pair_j = nl.j.data();
-    const double* const pair_f = nl.f.data();
     const double* const pair_x = nl.frozen.data();
     const std::uint8_t* const image = nl.image.empty() ? nullptr : nl.image.data();
     const auto& shift = nl.shift;
@@ -149,6 +149,7 @@ class WeaklyCompressibleFluid final : public Component<D> {
       double divergence = 0;  // sum_j (m_j or V_j) u_ij . x_ij F_ij
       double diffusion = 0;   // sum_j psi_ij (-F_ij r^2)/(r^2 + eta^2) V_j
       double max_rate = 0;
+      const KernelRow kv(nl, i);
       const std::size_t k1 = offset[i + 1];
       for (std::size_t k = offset[i]; k < k1; ++k) {
         const std::uint32_t j = pair_j[k];
@@ -161,7 +162,7 @@ class WeaklyCompressibleFluid final : public Component<D> {
           if (image && image[k] != NeighbourList::kSameImage)
             for (int d = 0; d < D; ++d) xij[d] += shift[image[k]][d];
         }
-        const double f = pair_f[k];
+        const double f = kv.f(k);
         const double mj = m[j];
         const double ux = (ui - u[j]).dot(xij);
         double coef = 0;  // of m_j F_ij x_ij in the acceleration

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "flumen/error.hpp"
+#include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 #include "flumen/registry.hpp"
 #include "flumen/sample_clock.hpp"
@@ -123,10 +124,11 @@ class WallForceProbe final : public Component<D> {
       if (group[k] != group_ || kind[k] != kWall) continue;
       const double pk = p[k] / (rho[k] * rho[k]);
       Vec<D> fk = Vec<D>::Zero();
+      const KernelRow kv(nl, k);
       for (std::size_t q = nl.begin(k); q < nl.end(k); ++q) {
         const std::uint32_t f = nl.j[q];
         if (kind[f] != kFluid) continue;
-        fk -= (m[k] * m[f] * (pk + p[f] / (rho[f] * rho[f])) * nl.f[q]) * nl.displacement(x, k, q);
+        fk -= (m[k] * m[f] * (pk + p[f] / (rho[f] * rho[f])) * kv.f(q)) * nl.displacement(x, k, q);
       }
       total += fk;
       Eigen::Vector3d r = Eigen::Vector3d::Zero(), f3 = Eigen::Vector3d::Zero();

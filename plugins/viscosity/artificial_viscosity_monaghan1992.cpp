@@ -1,6 +1,7 @@
 // Monaghan artificial viscosity (seed eq. 33; Monaghan 1992).
 #include <cmath>
 
+#include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 #include "viscosity.hpp"
 
@@ -55,6 +56,7 @@ class ArtificialViscosityMonaghan1992 final : public Component<D> {
       if (kind[i] != kFluid) return;
       Vec<D> sum = Vec<D>::Zero();
       double max_rate = 0;
+      const KernelRow kv(nl, i);
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
         const std::uint32_t j = nl.j[k];
         if (!walls_ && kind[j] != kFluid) continue;
@@ -65,7 +67,7 @@ class ArtificialViscosityMonaghan1992 final : public Component<D> {
         if (ux >= 0) continue;
         const double mu = h_ * s;
         const double pi_ij = (-alpha_ * c0_ * mu + beta_ * mu * mu) / (0.5 * (rho[i] + rho[j]));
-        sum += (m[j] * pi_ij * nl.f[k]) * xij;
+        sum += (m[j] * pi_ij * kv.f(k)) * xij;
       }
       a[i] -= sum;
       rate[i] = max_rate;

@@ -1,6 +1,7 @@
 // Laminar viscosity of Morris, Fox & Zhu (1997), with no-slip dummy walls (Adami 2012).
 #include <cmath>
 
+#include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 #include "viscosity.hpp"
 
@@ -55,11 +56,12 @@ class LaminarViscosityMorris1997 final : public Component<D> {
       if (kind[w] != kWall) return;
       double sum_w = 0;
       Vec<D> sum_u = Vec<D>::Zero();
+      const KernelRow kv(nl, w);
       for (std::size_t k = nl.begin(w); k < nl.end(w); ++k) {
         const std::uint32_t f = nl.j[k];
         if (kind[f] != kFluid) continue;
-        sum_w += nl.w[k];
-        sum_u += nl.w[k] * u[f];
+        sum_w += kv.w(k);
+        sum_u += kv.w(k) * u[f];
       }
       uw[w] = sum_w > 0 ? Vec<D>(2 * u[w] - sum_u / sum_w) : Vec<D>(u[w]);
     });
@@ -77,13 +79,14 @@ class LaminarViscosityMorris1997 final : public Component<D> {
     for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       Vec<D> sum = Vec<D>::Zero();
+      const KernelRow kv(nl, i);
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
         const std::uint32_t j = nl.j[k];
         const bool wall = kind[j] != kFluid;
         if (wall && !no_slip_) continue;
         const double r2 = nl.displacement(x, i, k).squaredNorm();
         const double coef =
-            m[j] * nu_ * (rho[i] + rho[j]) / (rho[i] * rho[j]) * nl.f[k] * r2 / (r2 + eta2);
+            m[j] * nu_ * (rho[i] + rho[j]) / (rho[i] * rho[j]) * kv.f(k) * r2 / (r2 + eta2);
         sum += coef * (u[i] - (wall ? uw[j] : u[j]));
       }
       a[i] += sum;

@@ -2,12 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <set>
 
 #include "flumen/cell_linked_list.hpp"
 #include "flumen/error.hpp"
 #include "flumen/kernel.hpp"
+#include "flumen/kernel_row.hpp"
 #include "flumen/types.hpp"
 
 namespace flumen {
@@ -210,6 +212,81 @@ TEST(CellLinkedList, KeptDisplacementsAreRenewedWithTheList) {
   for (auto& p : x) p += Vec<2>(1e-3, -2e-3);
   CellLinkedList<2>::refresh_pairs(x, kernel, 1.0, nl);
   check("after the refresh");
+}
+
+// W = (1 - r)^4 (1 + 4 r) for r < 1 (Wendland C2's shape, h = 1): values that vary along
+// r, so that a difference in r shows in W and F.
+class ShapeKernel final : public Kernel {
+ public:
+  double support_factor() const override { return 1; }
+  double value(double r, double) const override {
+    return r < 1 ? std::pow(1 - r, 4) * (1 + 4 * r) : 0;
+  }
+  double gradient_factor(double r, double) const override {
+    return r < 1 ? -20 * std::pow(1 - r, 3) : 0;
+  }
+  void evaluate(std::span<const double> r, double h, std::span<double> w,
+                std::span<double> f) const override {
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      const double rk = r[k];
+      w[k] = value(rk, h);
+      f[k] = gradient_factor(rk, h);
+    }
+  }
+};
+
+// A list that keeps only its pairs (kernel_values "computed") gives through KernelRow the
+// W and F that the list storing them holds: bitwise without periodic images, after the
+// build, after a refresh, and after the particles have moved on since the renewal; rows
+// nest.
+void expect_computed_rows_equal_stored(const std::array<double, 3>& period) {
+  const double radius = 0.12, L = 0.98;
+  auto x = random_points<2>(2000, L, radius, 11);
+  for (auto& p : x)
+    for (int k = 0; k < 2; ++k) p[k] = std::min(p[k], std::nextafter(L, 0.0));
+  CellLinkedList<2> cells;
+  cells.configure(Vec<2>::Zero(), Vec<2>::Constant(L), radius, period);
+  cells.build(x);
+  ShapeKernel kernel;
+  NeighbourList stored, computed;
+  computed.computed_kernel_values = true;
+  const bool periodic = period[0] > 0 || period[1] > 0;
+  const double tol = periodic ? 1e-12 : 0.0;  // one rounding of r across a period
+  auto check = [&](const char* when) {
+    ASSERT_EQ(computed.j, stored.j) << when;
+    EXPECT_TRUE(computed.w.empty() && computed.f.empty()) << when;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const KernelRow row(computed, i);
+      for (std::size_t k = computed.begin(i); k < computed.end(i); ++k) {
+        {  // a nested row (of the neighbour) leaves this one as it was
+          const std::uint32_t j = computed.j[k];
+          const KernelRow inner(computed, j);
+          if (computed.end(j) > computed.begin(j)) {
+            ASSERT_NEAR(inner.w(computed.begin(j)), stored.w[stored.begin(j)], tol) << when;
+          }
+        }
+        ASSERT_NEAR(row.w(k), stored.w[k], tol) << when << ", particle " << i;
+        ASSERT_NEAR(row.f(k), stored.f[k], 20 * tol) << when << ", particle " << i;
+      }
+    }
+  };
+  cells.find_neighbours(x, radius, kernel, 1.0, stored);
+  cells.find_neighbours(x, radius, kernel, 1.0, computed);
+  check("after the build");
+  for (auto& p : x) p += Vec<2>(1e-3, -2e-3);
+  CellLinkedList<2>::refresh_pairs(x, kernel, 1.0, stored);
+  CellLinkedList<2>::refresh_pairs(x, kernel, 1.0, computed);
+  check("after the refresh");
+  for (auto& p : x) p += Vec<2>(-4e-3, 1e-3);  // moved on: rows stay those of the renewal
+  check("after a move without renewal");
+}
+
+TEST(CellLinkedList, ComputedKernelValuesEqualTheStoredOnes) {
+  expect_computed_rows_equal_stored({0, 0, 0});
+}
+
+TEST(CellLinkedList, ComputedKernelValuesEqualTheStoredOnesAcrossAPeriod) {
+  expect_computed_rows_equal_stored({0.98, 0.98, 0});
 }
 
 TEST(CellLinkedList, RefusesAPeriodShorterThanThreeSupports) {

@@ -81,6 +81,9 @@ struct RunSummary {
   std::uint64_t state_hash = 0;
   std::size_t particles = 0, fluid_particles = 0;
   double neighbours_per_particle = 0;  // pairs in the list (with skin) per particle
+  // Bytes the neighbour list holds (its arrays' capacity: pairs, kernel values, images,
+  // kept x_ij, the renewal's positions), per particle.
+  double neighbour_list_bytes_per_particle = 0;
   long neighbour_list_builds = 0;
   long rate_evaluations = 0;
   // How many time-step queries each criterion decided (the smallest limit): what sets dt.

@@ -10,10 +10,14 @@
 
 namespace flumen {
 
+class Kernel;
+
 // Compressed rows: the neighbours j of particle i are j[offset[i] .. offset[i+1]),
 // excluding i itself, with w = W(r_ij) and f = F_ij = (1/r) dW/dr (grad_i W_ij = f x_ij).
 // In a periodic domain a pair may join i to a periodic image of j: image[k] codes it
 // and x_ij = x_i - x_j + shift[image[k]]; stages take x_ij from displacement().
+// Stages read w and f through KernelRow (flumen/kernel_row.hpp): a list may keep only
+// its pairs (computed_kernel_values), and then w and f are empty.
 struct NeighbourList {
   static constexpr std::uint8_t kSameImage = 13;  // (0, 0, 0) of the 3^3 image offsets
   std::vector<std::uint32_t> offset;              // size n + 1
@@ -26,6 +30,15 @@ struct NeighbourList {
   // every pair (the first pair_count() * D values) as of the last renewal of w and f;
   // else empty.
   std::vector<double> frozen;
+  // The positions of the last renewal of w, f and frozen (dimension values a particle):
+  // what they were computed from, while the particles move on within a step.
+  std::vector<double> positions;
+  int dimension = 0;
+  // discretisation.kernel_values "computed": w and f are not stored (4 bytes a pair
+  // instead of 20); KernelRow computes them from positions with this kernel at this h.
+  bool computed_kernel_values = false;
+  const Kernel* kernel = nullptr;
+  double h = 0;
 
   std::size_t begin(std::size_t i) const { return offset[i]; }
   std::size_t end(std::size_t i) const { return offset[i + 1]; }
