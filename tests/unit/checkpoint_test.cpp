@@ -41,11 +41,15 @@ void expect_same_frames(const test::TempDir& a, const test::TempDir& b) {
 
 // SIGKILL mid-run, after at least one checkpoint, then `flumen resume`: the same state
 // hash as the run that was never stopped, the same probe rows (none missing or twice) and
-// the same frames; for one and for two threads.
+// the same frames; for one and for two threads, and with the neighbour list that
+// computes its kernel values (its renewal's positions are in the checkpoint).
 TEST(Checkpoint, KilledAndResumedRunEndsAsTheUninterruptedRun) {
-  for (const int threads : {1, 2}) {
-    SCOPED_TRACE("threads " + std::to_string(threads));
-    const std::string t = " --threads " + std::to_string(threads);
+  for (const auto& [threads, kernel_values] :
+       {std::pair{1, "stored"}, std::pair{2, "stored"}, std::pair{2, "computed"}}) {
+    SCOPED_TRACE("threads " + std::to_string(threads) + ", kernel values " + kernel_values);
+    const std::string threads_option = " --threads " + std::to_string(threads);
+    const std::string t =
+        threads_option + " --set discretisation.kernel_values=" + std::string(kernel_values);
     test::TempDir full, cut;
     ASSERT_EQ(
         run_flumen("run " + kPiston + " --out " + full.path().string() + kShort + t).exit_code, 0);
@@ -54,7 +58,8 @@ TEST(Checkpoint, KilledAndResumedRunEndsAsTheUninterruptedRun) {
                                              cut.file("checkpoint.bin"), 9, 0.3);
     ASSERT_EQ(killed, 128 + 9) << "the run ended before the kill";
     ASSERT_FALSE(fs::exists(cut.file("summary.json")));
-    const auto r = run_flumen("resume " + cut.path().string() + t + " --log-level warn");
+    const auto r =
+        run_flumen("resume " + cut.path().string() + threads_option + " --log-level warn");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_EQ(summary(cut)["state_hash"], summary(full)["state_hash"]);
     EXPECT_EQ(summary(cut)["steps"], summary(full)["steps"]);
