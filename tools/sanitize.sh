@@ -13,7 +13,7 @@ which="${1:-all}"
 jobs="$(nproc)"
 
 # The regression cases short enough for a sanitizer build (each a few seconds at -O3).
-regression_subset='FusedFluidPass|MomentumConservation|GradientCorrection|RidingProbe|TaylorGreen2D'
+regression_subset='FusedFluidPass|MomentumConservation|GradientCorrection|RidingProbe|TaylorGreen2D|KernelValues'
 
 build() {  # build DIR FLAGS [CMAKE ARGS...]
   local dir="$1" flags="$2"
