@@ -11,5 +11,5 @@ foreach(target scene_fuzzer stl_fuzzer)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   add_dependencies(${target} flumen_kernels flumen_eos flumen_fluid flumen_viscosity
                    flumen_boundaries flumen_integrators flumen_probes flumen_diffusion
-                   flumen_motions flumen_initial flumen_corrections)
+                   flumen_motions flumen_initial flumen_corrections flumen_waves)
 endforeach()

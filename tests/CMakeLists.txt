@@ -28,7 +28,7 @@ function(flumen_test name label cost)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_dependencies(${name} flumen flumen_kernels flumen_eos flumen_fluid flumen_viscosity
                    flumen_boundaries flumen_integrators flumen_probes flumen_diffusion flumen_motions
-                   flumen_initial flumen_corrections)
+                   flumen_initial flumen_corrections flumen_waves)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS ${label} TIMEOUT 1500 COST ${cost}
     ENVIRONMENT "FLUMEN_PLUGIN_PATH=;GTEST_COLOR=no;FLUMEN_TEST_THREADS=1")
@@ -59,12 +59,15 @@ flumen_test(unit_tests unit 1
   unit/object_state_test.cpp
   unit/interpolation_test.cpp
   unit/stage_planner_test.cpp
+  unit/linear_wave_theory_test.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/waves/linear_wave_theory.cpp
   ${PROJECT_SOURCE_DIR}/plugins/corrections/kernel_gradient_correction.cpp
   ${PROJECT_SOURCE_DIR}/plugins/motions/time_series.cpp
   ${PROJECT_SOURCE_DIR}/plugins/boundaries/semi_analytic_wendland2d.cpp
   ${PROJECT_SOURCE_DIR}/plugins/boundaries/semi_analytic_wendland3d.cpp)
 # The plugins' own sources built into the unit tests are not test code.
 set_source_files_properties(
+  ${PROJECT_SOURCE_DIR}/plugins/waves/linear_wave_theory.cpp
   ${PROJECT_SOURCE_DIR}/plugins/corrections/kernel_gradient_correction.cpp
   ${PROJECT_SOURCE_DIR}/plugins/motions/time_series.cpp
   ${PROJECT_SOURCE_DIR}/plugins/boundaries/semi_analytic_wendland2d.cpp
@@ -89,6 +92,7 @@ flumen_test(regression_tests regression 50 regression/dambreak2d_test.cpp regres
   regression/gradient_correction_test.cpp regression/moving_objects_test.cpp
   regression/fused_fluid_pass_test.cpp regression/kernel_values_test.cpp)
 flumen_test(stability_tests stability 100 stability/stability_test.cpp)
+flumen_test(wave_flume_tests regression 150 regression/wave_flume_test.cpp)
 
 # Out-of-tree plugin: install the core to a temporary prefix, build examples/ against it.
 add_test(NAME example_plugin_out_of_tree

@@ -1,0 +1,260 @@
+// The wave flume (issue 14, seed 4.1): piston and flap wavemakers against Biesel's transfer
+// function, the linear dispersion relation, the damping zone's reflection, the mean level
+// over 30 periods and second-order generation, at a resolution CI affords (d/dp = 10, or
+// 20 for kd = 2; docs/validation/waves.md has the finer runs).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numbers>
+
+#include "flumen/simulation.hpp"
+#include "regression/wave_analysis.hpp"
+#include "test_support.hpp"
+
+namespace flumen {
+namespace {
+
+constexpr double kDepth = 0.5, kG = 9.81, kPi = std::numbers::pi;
+
+// Linear theory, written out here independently of the plugin (docs/physics/waves.md 6.4-6.6).
+double wave_number(double omega) {
+  double k = omega * omega / kG;  // deep water start, then Newton
+  for (int it = 0; it < 100; ++it) {
+    const double t = std::tanh(k * kDepth);
+    k -= (kG * k * t - omega * omega) / (kG * t + kG * k * kDepth * (1 - t * t));
+  }
+  return k;
+}
+double group_velocity(double omega, double k) {
+  return omega / (2 * k) * (1 + 2 * k * kDepth / std::sinh(2 * k * kDepth));
+}
+
+// A flume built from configs/waveflume2d.json: paddle face at x = 0, still water 0.5 m
+// deep up to the end of the damping zone, gauges at `gauges` (m).
+struct Flume {
+  std::string paddle = "wavemaker.piston";
+  double period = 1.6254, height = 0.06;
+  int order = 1;
+  double dp = 0.05;
+  double zone_start = 5, zone_end = 9.7;
+  std::vector<double> gauges;
+  double end_time = 16;
+};
+
+struct FlumeRun {
+  std::map<double, test::GaugeRecord> gauge;
+  double initial_mass = 0, final_mass = 0;
+  std::size_t initial_fluid = 0, final_fluid = 0;
+  double omega = 0, k = 0, cg = 0, ramp = 0;
+};
+
+std::string gauge_name(double x) {
+  return "gauge_" + std::to_string(int(std::lround(x * 1000)));
+}
+
+FlumeRun run_flume(const Flume& f) {
+  auto json = test::shipped_scene("waveflume2d.json");
+  json["discretisation"]["spacing"] = f.dp;
+  json["geometry"][0]["max"][0] = f.zone_end;
+  json["geometry"][1]["max"][0] = f.zone_end;
+  json["domain"]["max"][0] = f.zone_end + 0.3;
+  auto& maker = json["components"][5];
+  maker = {{"type", f.paddle},
+           {"object", "paddle"},
+           {"wave_height", f.height},
+           {"period", f.period},
+           {"ramp_periods", 2}};
+  if (f.order != 1) maker["order"] = f.order;
+  json["components"][6]["x_start"] = f.zone_start;
+  json["components"][6]["x_end"] = f.zone_end;
+  json["probes"] = nlohmann::json::array();
+  for (double x : f.gauges)
+    json["probes"].push_back(
+        {{"type", "probe.wave_gauge"}, {"name", gauge_name(x)}, {"x", x}, {"interval", 0.01}});
+  json["run"]["end_time"] = f.end_time;
+  json["integrator"] = test::predicted_velocity_verlet(0.2);
+  const test::SceneFile scene(test::fused_fluid_terms(json));
+  PluginCatalog catalog({FLUMEN_PLUGIN_BUILD_DIR});
+  auto sim = Simulation::create(load_scene(scene.path), catalog);
+  // The fluid's mass summed in a fixed order (the masses sorted): the particles are
+  // reordered by cell during the run, and the sum must not depend on their order.
+  auto fluid_mass = [](const ParticleSnapshot& s, std::size_t& count) {
+    std::vector<double> m;
+    for (std::size_t i = 0; i < s.id.size(); ++i)
+      if (s.kind[i] == 0) m.push_back(s.mass[i]);
+    std::sort(m.begin(), m.end());
+    count = m.size();
+    double sum = 0;
+    for (double v : m) sum += v;
+    return sum;
+  };
+  FlumeRun r;
+  r.initial_mass = fluid_mass(sim->snapshot(), r.initial_fluid);
+  RunOptions o;
+  o.out_dir = scene.dir.file("out");
+  o.progress = false;
+  sim->run(o);
+  r.final_mass = fluid_mass(sim->snapshot(), r.final_fluid);
+  for (double x : f.gauges)
+    r.gauge[x] = test::read_gauge(scene.dir.file("out/probes/" + gauge_name(x) + ".csv"));
+  r.omega = 2 * kPi / f.period;
+  r.k = wave_number(r.omega);
+  r.cg = group_velocity(r.omega, r.k);
+  r.ramp = 2 * f.period;
+  return r;
+}
+
+// The first window of `waves` periods after the whole train has reached the gauge:
+// t0 = T_r + x/c_g + 2T (docs/physics/waves.md 6.10).
+test::GaugeRecord first_window(const FlumeRun& r, double x, double waves) {
+  const double T = 2 * kPi / r.omega, t0 = r.ramp + x / r.cg + 2 * T;
+  return test::window(r.gauge.at(x), t0, t0 + waves * T);
+}
+
+// Height at the gauges of 2, 3 and 4 depths from the paddle against Biesel's H (the asked
+// height): first harmonic and zero-up-crossing mean over 5 waves, both within `tolerance`.
+void expect_biesel_height(const FlumeRun& r, double height, double tolerance, const char* label) {
+  for (double x : {2 * kDepth, 3 * kDepth, 4 * kDepth}) {
+    const auto w = first_window(r, x, 5);
+    ASSERT_GT(w.t.size(), 100u) << "the run ends before the window at x = " << x;
+    const auto fit = test::harmonic_fit(w, r.omega);
+    const auto zc = test::zero_up_crossing_height(w);
+    std::printf("%s: x = %.2f m (%.0f d): H1/H = %.3f, H_zc/H = %.3f over %d waves\n", label, x,
+                x / kDepth, fit.height() / height, zc.mean / height, zc.count);
+    EXPECT_NEAR(fit.height() / height, 1.0, tolerance) << label << ", first harmonic at x = " << x;
+    EXPECT_GE(zc.count, 4) << label;
+    EXPECT_NEAR(zc.mean / height, 1.0, tolerance) << label << ", zero-crossing mean at x = " << x;
+  }
+}
+
+// Piston, kd = 1.0 (T = 1.6254 s, H = 0.06 m, H/L = 0.019, H/dp = 1.2, d/dp = 10) for 30
+// periods in a flume with a damping zone of 1.5 wavelengths from x = 5 m; one run (ctest
+// runs each test in a process of its own) for five checks.
+TEST(WaveFlume, PistonKd1Over30Periods) {
+  Flume f;
+  const double xr = 2.0 + kPi / 8;  // 2 m + L/4: the reflection pair with 2 m
+  f.gauges = {1.0, 1.5, 2.0, xr, 4.0};
+  f.end_time = 30 * f.period;
+  const FlumeRun r = run_flume(f);
+  const double T = f.period;
+
+  // 1. Height at 2, 3 and 4 depths against Biesel.
+  expect_biesel_height(r, f.height, 0.10, "piston kd = 1.0");
+
+  // 2. Wavelength and phase speed from the phase lag of the first harmonic between x = 2
+  // and 4 m (the evanescent modes have died out at 4 d), within 3 % of w^2 = g k tanh(kd).
+  // Both windows hold whole periods and the phases refer to t = 0.
+  const auto f2 = test::harmonic_fit(first_window(r, 2.0, 5), r.omega);
+  const auto f4 = test::harmonic_fit(first_window(r, 4.0, 5), r.omega);
+  const double k = test::measured_wave_number(f2.z[0], f4.z[0], 2.0, 4.0, r.k);
+  std::printf("kd = 1.0: k = %.4f 1/m against %.4f (%+.2f %%), phase speed %.4f m/s against %.4f\n",
+              k, r.k, 100 * (k / r.k - 1), r.omega / k, r.omega / r.k);
+  EXPECT_NEAR(k / r.k, 1.0, 0.03) << "wave number";
+
+  // 3. Reflection from the damping zone over the last 10 periods, when the reflected train
+  // fills the flume, from the pair 2 m and 2 m + L/4 (Goda & Suzuki 1976).
+  const double t1 = 30 * T, t0 = t1 - 10 * T;
+  const auto fa = test::harmonic_fit(test::window(r.gauge.at(2.0), t0, t1), r.omega);
+  const auto fb = test::harmonic_fit(test::window(r.gauge.at(xr), t0, t1), r.omega);
+  const auto s = test::separate_waves(fa.z[0], fb.z[0], 2.0, xr, r.k, -r.k);
+  const double R = std::abs(s.b) / std::abs(s.a);
+  std::printf("kd = 1.0: incident H = %.4f m, reflected %.4f m, R = %.3f\n", 2 * std::abs(s.a),
+              2 * std::abs(s.b), R);
+  EXPECT_LE(R, 0.10) << "reflection coefficient";
+
+  // 4. The mean level at every gauge (the fit's mean over each 5-period window) within 1 %
+  // of the depth for 30 periods.
+  double worst = 0;
+  for (const auto& [x, g] : r.gauge)
+    for (int w = 0; w < 6; ++w) {
+      const auto fit = test::harmonic_fit(test::window(g, 5 * w * T, 5 * (w + 1) * T), r.omega);
+      worst = std::max(worst, std::abs(fit.mean));
+      EXPECT_LT(std::abs(fit.mean), 0.01 * kDepth)
+          << "mean level at x = " << x << ", periods " << 5 * w << "-" << 5 * (w + 1);
+    }
+  std::printf("kd = 1.0: largest mean-level offset over 30 periods %.2f mm (%.2f %% of d)\n",
+              1000 * worst, 100 * worst / kDepth);
+
+  // 5. Mass exactly that of t = 0: every fluid particle kept, each of constant mass.
+  EXPECT_EQ(r.final_fluid, r.initial_fluid);
+  EXPECT_EQ(r.final_mass, r.initial_mass);
+}
+
+// Piston at kd = 0.5 (T = 2.9510 s, H = 0.05 m: H/d = 0.1, H/L = 0.008; d/dp = 10) and
+// kd = 2.0 (T = 1.0216 s, H = 0.03 m, H/L = 0.019; d/dp = 20, H/dp = 1.2).
+TEST(WaveFlume, PistonKd05HeightMatchesBiesel) {
+  Flume f;
+  f.period = 2.9510, f.height = 0.05;
+  f.zone_start = 3.0, f.zone_end = 9.3;  // one wavelength of damping
+  f.gauges = {1.0, 1.5, 2.0};
+  f.end_time = 2 * f.period + 2.0 / 1.97 + 7 * f.period + 0.2;
+  const auto r = run_flume(f);
+  expect_biesel_height(r, f.height, 0.10, "piston kd = 0.5");
+}
+
+TEST(WaveFlume, PistonKd2HeightMatchesBiesel) {
+  Flume f;
+  f.period = 1.0216, f.height = 0.03, f.dp = 0.025;
+  f.zone_start = 2.5, f.zone_end = 4.9;
+  f.gauges = {1.0, 1.5, 2.0};
+  f.end_time = 2 * f.period + 2.0 / 0.88 + 7 * f.period + 0.2;
+  const auto r = run_flume(f);
+  expect_biesel_height(r, f.height, 0.10, "piston kd = 2.0");
+}
+
+// Flap hinged at the bed, kd = 1.0, H = 0.06 m (stroke at the still-water level S0 = H/0.528).
+TEST(WaveFlume, FlapKd1HeightMatchesBiesel) {
+  Flume f;
+  f.paddle = "wavemaker.flap";
+  f.gauges = {1.0, 1.5, 2.0};
+  f.end_time = 2 * f.period + 2.0 / 1.5 + 7 * f.period + 0.2;
+  const auto r = run_flume(f);
+  expect_biesel_height(r, f.height, 0.10, "flap kd = 1.0");
+}
+
+// Second-order generation (Madsen 1971): at kd = 1.0 with H = 0.1 m (H/L = 0.032, so the
+// second harmonic is large enough to measure at d/dp = 10), the second harmonic at five
+// gauges from 2.5 to 4 m (across half the beat length 2 pi/(k2 - 2k) = 3 m) is split by
+// least squares into the bound wave (wave number 2k) and the free one (k2, with
+// (2w)^2 = g k2 tanh(k2 d)). The free one must be smaller with order 2 than with order 1;
+// for order 1 the theory gives the free amplitude m1(k2 d) A2 = 1.93 x 0.51 = 0.98 mm.
+TEST(WaveFlume, SecondOrderPaddleSuppressesTheFreeSecondHarmonic) {
+  const std::vector<double> xs = {2.5, 2.875, 3.25, 3.625, 4.0};
+  double free_amplitude[2] = {0, 0};
+  for (int order : {1, 2}) {
+    Flume f;
+    f.height = 0.1, f.order = order;
+    f.gauges = xs;
+    const double w2 = 2 * 2 * kPi / f.period, k2 = wave_number(w2), cg2 = group_velocity(w2, k2);
+    // The free second harmonic travels at its own, slower group velocity.
+    const double t0 = 2 * f.period + xs.back() / cg2 + 2 * f.period, t1 = t0 + 5 * f.period;
+    f.end_time = t1 + 0.1;
+    const auto r = run_flume(f);
+    std::vector<std::complex<double>> z2;
+    double h1 = 0;
+    for (double x : xs) {
+      const auto fit = test::harmonic_fit(test::window(r.gauge.at(x), t0, t1), r.omega, 3);
+      z2.push_back(fit.z[1]);
+      if (x == xs.front()) h1 = fit.height(1);
+    }
+    const auto s = test::separate_waves(z2, xs, 2 * r.k, k2);
+    free_amplitude[order - 1] = std::abs(s.b);
+    std::printf(
+        "order %d: H1 = %.4f m at %.1f m; second harmonic over %.1f-%.1f m: bound %.2f "
+        "mm, free %.2f mm\n",
+        order, h1, xs.front(), xs.front(), xs.back(), 1000 * std::abs(s.a), 1000 * std::abs(s.b));
+  }
+  // Stokes's bound amplitude for comparison (Dean & Dalrymple 1991, 11.2):
+  // a2 = (k a^2 / 4) cosh kd (2 + cosh 2kd) / sinh^3 kd.
+  const double a = 0.05, kd = 1.0, k = 2.0;
+  const double stokes =
+      k * a * a / 4 * std::cosh(kd) * (2 + std::cosh(2 * kd)) / std::pow(std::sinh(kd), 3);
+  std::printf("Stokes bound second harmonic for H = 0.1 m: %.2f mm\n", 1000 * stokes);
+  EXPECT_LT(free_amplitude[1], free_amplitude[0]);
+}
+
+}  // namespace
+}  // namespace flumen
