@@ -146,4 +146,24 @@ inline TwoWaves separate_waves(const std::vector<std::complex<double>>& z,
   return {ab[0], ab[1]};
 }
 
+// The second harmonic at several gauges split into the part bound to the first harmonic
+// and a free wave: Z2(x) = beta Z1(x)^2 + F e^{-i k2 x}, least squares for beta and F. The
+// bound part follows the measured first harmonic (its decay and its wave number, which
+// the resolution shifts by a few per cent), which a fixed wave number 2k would not.
+inline TwoWaves bound_and_free(const std::vector<std::complex<double>>& z1,
+                               const std::vector<std::complex<double>>& z2,
+                               const std::vector<double>& x, double k2) {
+  const std::complex<double> i(0, 1);
+  const auto n = static_cast<Eigen::Index>(z1.size());
+  Eigen::MatrixXcd M(n, 2);
+  Eigen::VectorXcd y(n);
+  for (Eigen::Index g = 0; g < n; ++g) {
+    M(g, 0) = z1[g] * z1[g];
+    M(g, 1) = std::exp(-i * k2 * x[g]);
+    y[g] = z2[g];
+  }
+  const Eigen::VectorXcd c = M.colPivHouseholderQr().solve(y);
+  return {c[0] * z1[0] * z1[0], c[1]};  // the bound part at the first gauge, F
+}
+
 }  // namespace flumen::test

@@ -218,9 +218,10 @@ TEST(WaveFlume, FlapKd1HeightMatchesBiesel) {
 // Second-order generation (Madsen 1971): at kd = 1.0 with H = 0.1 m (H/L = 0.032, so the
 // second harmonic is large enough to measure at d/dp = 10), the second harmonic at five
 // gauges from 2.5 to 4 m (across half the beat length 2 pi/(k2 - 2k) = 3 m) is split by
-// least squares into the bound wave (wave number 2k) and the free one (k2, with
-// (2w)^2 = g k2 tanh(k2 d)). The free one must be smaller with order 2 than with order 1;
-// for order 1 the theory gives the free amplitude m1(k2 d) A2 = 1.93 x 0.51 = 0.98 mm.
+// least squares into the part bound to the first harmonic (beta Z1(x)^2) and the free
+// wave (F e^{-i k2 x}, (2w)^2 = g k2 tanh(k2 d)). The free one must be smaller with order 2 than
+// with order 1; for order 1 the theory gives the free amplitude m1(k2 d) A2 = 1.93 x 0.51 = 0.98
+// mm.
 TEST(WaveFlume, SecondOrderPaddleSuppressesTheFreeSecondHarmonic) {
   const std::vector<double> xs = {2.5, 2.875, 3.25, 3.625, 4.0};
   double free_amplitude[2] = {0, 0};
@@ -233,14 +234,14 @@ TEST(WaveFlume, SecondOrderPaddleSuppressesTheFreeSecondHarmonic) {
     const double t0 = 2 * f.period + xs.back() / cg2 + 2 * f.period, t1 = t0 + 5 * f.period;
     f.end_time = t1 + 0.1;
     const auto r = run_flume(f);
-    std::vector<std::complex<double>> z2;
-    double h1 = 0;
+    std::vector<std::complex<double>> z1, z2;
     for (double x : xs) {
       const auto fit = test::harmonic_fit(test::window(r.gauge.at(x), t0, t1), r.omega, 3);
+      z1.push_back(fit.z[0]);
       z2.push_back(fit.z[1]);
-      if (x == xs.front()) h1 = fit.height(1);
     }
-    const auto s = test::separate_waves(z2, xs, 2 * r.k, k2);
+    const double h1 = 2 * std::abs(z1.front());
+    const auto s = test::bound_and_free(z1, z2, xs, k2);
     free_amplitude[order - 1] = std::abs(s.b);
     std::printf(
         "order %d: H1 = %.4f m at %.1f m; second harmonic over %.1f-%.1f m: bound %.2f "

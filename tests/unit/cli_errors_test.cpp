@@ -316,5 +316,40 @@ TEST(CliErrors, MotionsOfOneObjectAndSampledMotionsWithoutTheirFileAreRefused) {
           std::string(FLUMEN_SOURCE_DIR) + "/configs/nowhere.csv'");
 }
 
+// The wave flume's components name the key and what is wrong with it.
+TEST(CliErrors, WaveFlumeInputIsCheckedAtItsPlace) {
+  const std::string scene = std::string(FLUMEN_SOURCE_DIR) + "/configs/waveflume2d.json";
+  const std::string at = scene + ":";
+  expect_error(
+      run_flumen("plan " + scene + " --set probes.0.x=30"),
+      at + "/probes/0/x: the gauge at x = 30 m lies outside the domain (probe.wave_gauge)");
+  expect_error(run_flumen("plan " + scene + " --set probes.6.x=23.9 --set geometry.0.max.0=20"),
+               at + "/probes/6/x: no water stands at the gauge at t = 0 (x = 23.9 m)");
+  expect_error(run_flumen("plan " + scene + " --set probes.0.y=0.2"),
+               at + "/probes/0/y: a 2D gauge stands on the vertical through x");
+  expect_error(run_flumen("plan " + scene + " --set 'probes.0.window=[3, 2]'"),
+               at + "/probes/0/window: the gauge's wave analysis needs a \"period\" > 0");
+  expect_error(run_flumen("plan " + scene + " --set components.5.object=flume"),
+               at + "/components/5/depth: no water stands in front of the paddle 'flume'");
+  expect_error(run_flumen("plan " + scene + " --set components.5.order=3"),
+               at + "/components/5/order: 3 is outside [1, 2] (wavemaker.piston)");
+  expect_error(run_flumen("plan " + scene + " --set components.5.period=0"),
+               at + "/components/5/period:");
+  expect_error(run_flumen("plan " + scene +
+                          " --set components.5.type=wavemaker.flap --set components.5.hinge=0.6"),
+               at + "/components/5/hinge: the hinge (0.6 m above the bed) must lie below the "
+                    "still-water level (depth 0.5 m) (wavemaker.flap)");
+  expect_error(run_flumen("plan " + scene + " --set components.6.x_end=19"),
+               at + "/components/6/x_end: the zone has no length");
+  expect_error(
+      run_flumen("plan " + scene + " --set components.6.x_start=40 --set components.6.x_end=45"),
+      at + "/components/6/x_start: the zone [40, 45] m lies outside the domain");
+  // Both wavemakers move the paddle: one object, one writer.
+  expect_error(run_flumen("plan " + scene +
+                          " --set 'components.6={\"type\": \"wavemaker.flap\", \"object\": "
+                          "\"paddle\", \"wave_height\": 0.05, \"period\": 2}'"),
+               at + "/components/6: object 'paddle' is moved by both wavemaker.piston");
+}
+
 }  // namespace
 }  // namespace flumen

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -36,7 +37,9 @@ TEST(LinearWaveTheory, GroupVelocityHasItsLimits) {
 // H/S0 of the piston and of the bottom-hinged flap against the table of
 // analytic_wavemaker_biesel_transfer.csv (8 digits) for kd = 0.05 to 3 and beyond.
 TEST(LinearWaveTheory, TransferFunctionsMatchTheReferenceTable) {
-  std::ifstream in(std::string(FLUMEN_TEST_DATA_DIR) + "/analytic_wavemaker_biesel_transfer.csv");
+  // (a path, not std::string + literal: GCC 12 warns falsely on the concatenation at -O1)
+  std::ifstream in(std::filesystem::path(FLUMEN_TEST_DATA_DIR) /
+                   "analytic_wavemaker_biesel_transfer.csv");
   ASSERT_TRUE(in) << "missing tests/data/analytic_wavemaker_biesel_transfer.csv";
   std::string line;
   int rows = 0;
