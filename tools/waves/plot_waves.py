@@ -15,17 +15,18 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).parent))
-from wave_analysis import (flap_ratio, group_velocity, harmonic_fit,  # noqa: E402
+from wave_analysis import (flap_ratio, goda_suzuki, group_velocity, harmonic_fit,  # noqa: E402
                            measured_wave_number, piston_ratio, read_gauge, wave_number, window,
                            zero_up_crossing_heights)
 
 DEPTH = 0.5
-# name: (paddle, period T (s), height H (m)), as validation_runs.sh makes them.
+# name: (paddle, period T (s), height H (m), reflection pair (m): gauges L/4 apart),
+# as validation_runs.sh makes them.
 CASES = {
-    "piston_kd0.5": ("piston", 2.9510, 0.05),
-    "piston_kd1.0": ("piston", 1.6254, 0.06),
-    "piston_kd2.0": ("piston", 1.0216, 0.03),
-    "flap_kd1.0": ("flap", 1.6254, 0.06),
+    "piston_kd0.5": ("piston", 2.9510, 0.05, (1.0, 2.571)),
+    "piston_kd1.0": ("piston", 1.6254, 0.06, (2.0, 2.785)),
+    "piston_kd2.0": ("piston", 1.0216, 0.03, (1.0, 1.393)),
+    "flap_kd1.0": ("flap", 1.6254, 0.06, (2.0, 2.785)),
 }
 
 
@@ -36,7 +37,7 @@ def gauges(run):
     return dict(sorted(out.items()))
 
 
-def analyse(run, paddle, T, H):
+def analyse(run, paddle, T, H, pair):
     w = 2 * math.pi / T
     k = wave_number(w, DEPTH)
     cg = group_velocity(w, k, DEPTH)
@@ -51,19 +52,30 @@ def analyse(run, paddle, T, H):
         hz = zero_up_crossing_heights(tw, ew)
         rows.append({"x": x, "t0": t0, "z1": z[0], "H1": 2 * abs(z[0]),
                      "Hzc": hz.mean() if len(hz) else float("nan"), "mean": mean})
-    return {"k": k, "w": w, "cg": cg, "ratio": ratio, "stroke": H / ratio, "rows": rows}
+    # Wave number from 2 d and 4 d; reflection over the last 5 periods of the run.
+    g = gauges(run)
+    z = {rw["x"]: rw["z1"] for rw in rows}
+    km = measured_wave_number(z[1.0], z[2.0], 1.0, 2.0, k) if 1.0 in z and 2.0 in z else float("nan")
+    fits = []
+    for x in pair:
+        t, e = g[x]
+        tw, ew = window(t, e, t[-1] - 5 * T, t[-1])
+        fits.append(harmonic_fit(tw, ew, w)[0][0])
+    a_i, a_r = goda_suzuki(fits[0], fits[1], pair[0], pair[1], k)
+    return {"k": k, "w": w, "cg": cg, "ratio": ratio, "stroke": H / ratio, "rows": rows,
+            "k_measured": km, "R": abs(a_r) / abs(a_i)}
 
 
 def main():
     runs, docs = Path(sys.argv[1]), Path(sys.argv[2])
     results = {}
-    for name, (paddle, T, H) in CASES.items():
+    for name, (paddle, T, H, pair) in CASES.items():
         if (runs / name / "summary.json").exists():
-            results[name] = analyse(runs / name, paddle, T, H)
+            results[name] = analyse(runs / name, *CASES[name])
     table = ["| case | kd | H (m) | H/L | x (m) | x/d | H1/H | H_zc/H | mean level (mm) |",
              "|---|---|---|---|---|---|---|---|---|"]
     for name, r in results.items():
-        paddle, T, H = CASES[name]
+        paddle, T, H, pair = CASES[name]
         for row in r["rows"]:
             if row["x"] > 4 * DEPTH + 1e-9:
                 continue
@@ -74,7 +86,7 @@ def main():
     # eta(t) at the gauge of 4 d against (H/2) cos(w t - k x + phase of the fit).
     fig, axes = plt.subplots(len(results), 1, figsize=(9, 2.4 * len(results)), squeeze=False)
     for ax, (name, r) in zip(axes[:, 0], results.items()):
-        paddle, T, H = CASES[name]
+        paddle, T, H, pair = CASES[name]
         for x, (t, e) in gauges(runs / name).items():
             if abs(x - 4 * DEPTH) > 1e-9:
                 continue
@@ -134,7 +146,12 @@ def main():
         if 2.0 in gz and 8.0 in gz:
             km = measured_wave_number(gz[2.0], gz[8.0], 2.0, 8.0, r["k"])
             decay += f"; wave number from x = 2 and 8 m {km:.4f} 1/m against {r['k']:.4f} ({100 * (km / r['k'] - 1):+.2f} %)"
-    (docs / "waves_table.md").write_text("\n".join(table) + "\n\n" + decay + "\n")
+    per_kd = ["| case | kd | k from 2 d and 4 d / k theory | reflection coefficient (last 5 periods) |",
+              "|---|---|---|---|"]
+    for name, r in results.items():
+        per_kd.append(f"| {name} | {r['k'] * DEPTH:.2f} | {r['k_measured'] / r['k']:.4f} | {r['R']:.3f} |")
+    (docs / "waves_table.md").write_text("\n".join(table) + "\n\n" + "\n".join(per_kd) + "\n\n" + decay + "\n")
+    print("\n".join(per_kd))
     print("\n".join(table))
     print(decay)
 
