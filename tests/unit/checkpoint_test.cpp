@@ -95,6 +95,33 @@ TEST(Checkpoint, KilledAndResumedSemiAnalyticTankEndsAsTheUninterruptedRun) {
   expect_same_frames(full, cut);
 }
 
+// The wave flume: the piston wavemaker, the damping zone and the gauges, whose analysis
+// sums its normal equations as the run goes (they and the still-water datum are in the
+// checkpoint): killed and resumed, the same gauge records and the same fitted heights.
+TEST(Checkpoint, KilledAndResumedWaveFlumeEndsAsTheUninterruptedRun) {
+  const std::string scene = std::string(FLUMEN_SOURCE_DIR) + "/configs/waveflume2d.json" +
+                            " --set discretisation.spacing=0.05 --set run.end_time=1.5" +
+                            " --set output.frame_interval=0 --set probes.0.window=[0.2,1.4]" +
+                            " --log-level warn --threads 2";
+  test::TempDir full, cut;
+  ASSERT_EQ(run_flumen("run " + scene + " --out " + full.path().string()).exit_code, 0);
+  const int killed = test::run_then_signal(
+      "run " + scene + " --out " + cut.path().string() + " --checkpoint-interval 0.1",
+      cut.file("checkpoint.bin"), 9, 0.5);
+  ASSERT_EQ(killed, 128 + 9) << "the run ended before the kill";
+  const auto r = run_flumen("resume " + cut.path().string() + " --threads 2 --log-level warn");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(summary(cut)["state_hash"], summary(full)["state_hash"]);
+  EXPECT_EQ(summary(cut)["component_figures"], summary(full)["component_figures"]);
+  EXPECT_GT(summary(full)["component_figures"]["probe.wave_gauge[gauge_1m]"]["analysed_samples"]
+                .get<double>(),
+            100);
+  for (const char* gauge : {"gauge_1m", "gauge_2m", "gauge_16m"})
+    EXPECT_EQ(test::read_text(cut.file(std::string("probes/") + gauge + ".csv")),
+              test::read_text(full.file(std::string("probes/") + gauge + ".csv")))
+        << gauge;
+}
+
 // SIGINT and SIGTERM stop at the end of the step: a checkpoint, summary.json with status
 // "interrupted", exit 130 or 143; resumed, the run ends as the uninterrupted one.
 TEST(Checkpoint, SigintAndSigtermStopCleanlyWithACheckpoint) {
