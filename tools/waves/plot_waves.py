@@ -91,7 +91,9 @@ def main():
             if abs(x - 4 * DEPTH) > 1e-9:
                 continue
             ax.plot(t, 1000 * e, lw=0.8, label=f"flumen, x = {x} m (4 d)")
-            row = next(rw for rw in r["rows"] if rw["x"] == x)
+            row = next((rw for rw in r["rows"] if rw["x"] == x), None)
+            if row is None:  # the run ends before the window at this gauge
+                continue
             tt = np.linspace(row["t0"], row["t0"] + 5 * T, 400)
             # Linear theory: height H (Biesel), phase of the measured first harmonic.
             ax.plot(tt, 1000 * H / 2 * np.cos(r["w"] * tt + np.angle(row["z1"])), "k--", lw=1,
@@ -150,7 +152,7 @@ def main():
               "|---|---|---|---|"]
     for name, r in results.items():
         per_kd.append(f"| {name} | {r['k'] * DEPTH:.2f} | {r['k_measured'] / r['k']:.4f} | {r['R']:.3f} |")
-    (docs / "waves_table.md").write_text("\n".join(table) + "\n\n" + "\n".join(per_kd) + "\n\n" + decay + "\n")
+    (runs / "waves_table.md").write_text("\n".join(table) + "\n\n" + "\n".join(per_kd) + "\n\n" + decay + "\n")
     print("\n".join(per_kd))
     print("\n".join(table))
     print(decay)

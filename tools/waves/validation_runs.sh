@@ -40,7 +40,7 @@ mkdir -p "$out"
 run piston_kd1.0 --set run.end_time=20 \
   --set "probes=$(gauges gauge_1:1.0 gauge_1.5:1.5 gauge_2:2.0 gauge_2.785:2.785 gauge_4:4.0 gauge_6:6.0 gauge_8:8.0 gauge_10:10.0 gauge_12:12.0 gauge_14:14.0 gauge_16:16.0)"
 # shellcheck disable=SC2046
-run piston_kd0.5 --set run.end_time=22.5 --set components.5.period=2.9510 --set components.5.wave_height=0.05 \
+run piston_kd0.5 --set run.end_time=28 --set components.5.period=2.9510 --set components.5.wave_height=0.05 \
   $(short_flume 9.3 3.0) --set "probes=$(gauges gauge_1:1.0 gauge_1.5:1.5 gauge_2:2.0 gauge_2.571:2.571)"
 # shellcheck disable=SC2046
 run piston_kd2.0 --set run.end_time=12.5 --set components.5.period=1.0216 --set components.5.wave_height=0.03 \
