@@ -40,6 +40,25 @@ class FlapWavemaker final : public Component<D> {
       throw InputError("/hinge: the hinge (" + waves::format_number(hinge_) +
                        " m above the bed) must lie below the still-water level (depth " +
                        waves::format_number(depth_used_) + " m)");
+    // Biesel's flap with a raised hinge keeps the wall below the hinge still: a flap object
+    // that reaches below its hinge would turn that part the other way (less wave).
+    {
+      const auto& P = s.particles();
+      const auto x = P.position();
+      const auto kind = P.kind();
+      const auto grp = P.group();
+      double lowest = INFINITY;
+      for (std::size_t i = 0; i < P.size(); ++i)
+        if (grp[i] == group_ && kind[i] != kFluid) lowest = std::min(lowest, x[i][D - 1]);
+      const double hinge_z = site.bed + hinge_;
+      if (lowest < hinge_z - 0.5 * s.constants().spacing - 1e-9)
+        throw InputError("/hinge: the flap '" + object_ +
+                         "' reaches down to z = " + waves::format_number(lowest) +
+                         " m, below its hinge at z = " + waves::format_number(hinge_z) +
+                         " m: that part would turn the other way, which the flap's transfer "
+                         "function leaves out; make the flap an object above the hinge and the "
+                         "wall below it a fixed object");
+    }
     const double g = s.constants().template gravity_vector<D>().norm();
     if (!(g > 0)) throw InputError("/type: a wavemaker needs gravity (/fluid/gravity)");
     omega_ = 2 * std::numbers::pi / period_;
@@ -114,7 +133,8 @@ void register_flap(Registry& registry) {
                "length of the cosine ramp of the stroke, in wave periods (0: none)", 0, 1e3),
         number("hinge", 0, "m",
                "height l of the hinge above the bed, on the flap's wet face (0: hinged at the "
-               "bed)",
+               "bed); the flap object must lie above it (the wall below a raised hinge is a "
+               "fixed object)",
                0, 1e4),
         number("depth", 0, "m",
                "still-water depth d at the flap (default 0: read from the fluid within 3 dp "

@@ -339,6 +339,12 @@ TEST(CliErrors, WaveFlumeInputIsCheckedAtItsPlace) {
                           " --set components.5.type=wavemaker.flap --set components.5.hinge=0.6"),
                at + "/components/5/hinge: the hinge (0.6 m above the bed) must lie below the "
                     "still-water level (depth 0.5 m) (wavemaker.flap)");
+  // A raised hinge: the flap object must not reach below it (that part would turn back).
+  expect_error(
+      run_flumen("plan " + std::string(FLUMEN_SOURCE_DIR) +
+                 "/configs/waveflume2d_flap.json --set components.5.hinge=0.1"),
+      "/components/5/hinge: the flap 'paddle' reaches down to z = 0.0125 m, below its hinge at "
+      "z = 0.1 m");
   expect_error(run_flumen("plan " + scene + " --set components.6.x_end=19"),
                at + "/components/6/x_end: the zone has no length");
   expect_error(
