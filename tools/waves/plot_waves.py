@@ -131,14 +131,14 @@ def main():
         hs = np.array([rw["H1"] for rw in r["rows"]]) / CASES["piston_kd1.0"][2]
         far = xs >= 4 * DEPTH
         slope = np.polyfit(xs[far] / L, np.log(hs[far]), 1)[0]
-        decay = (f"{100 * (1 - math.exp(slope)):.1f} % per wavelength (fit of log H1 over "
+        decay = (f"Decay along the flume at kd = 1: {100 * (1 - math.exp(slope)):.1f} % per wavelength (fit of log H1 over "
                  f"x = {xs[far].min():g}-{xs[far].max():g} m)")
         fig, ax = plt.subplots(figsize=(6, 3.5))
         ax.plot(xs / L, hs, "o-", label="flumen, first harmonic")
         ax.axhline(1, color="k", lw=0.8)
         ax.set_xlabel("x / L")
         ax.set_ylabel("H1 / H (Biesel)")
-        ax.set_title(f"piston kd = 1.0, d/dp = 20: decay {decay}", fontsize=8)
+        ax.set_title(f"piston kd = 1.0, d/dp = 20: {decay}", fontsize=8)
         ax.grid(alpha=0.3)
         fig.tight_layout()
         fig.savefig(docs / "waves_decay.png", dpi=110)
