@@ -31,43 +31,28 @@ class FlapWavemaker final : public Component<D> {
   void setup(SetupContext<D>& s) override {
     group_ = s.object_index(object_);
     const waves::PaddleSite site = waves::find_paddle_site(s, group_, object_);
-    depth_used_ = depth_ > 0 ? depth_ : site.depth;
-    if (!(depth_used_ > 0))
-      throw InputError("/depth: no water stands in front of the flap '" + object_ +
-                       "' (within 3 dp of its face at x = " + waves::format_number(site.face) +
-                       " m); give the still-water depth");
+    const waves::PaddleWave wave =
+        waves::paddle_wave(s, site, depth_, period_, "flap '" + object_ + "'");
+    depth_used_ = wave.depth, omega_ = wave.omega, k_ = wave.k;
     if (!(hinge_ < depth_used_))
       throw InputError("/hinge: the hinge (" + waves::format_number(hinge_) +
                        " m above the bed) must lie below the still-water level (depth " +
                        waves::format_number(depth_used_) + " m)");
     // Biesel's flap with a raised hinge keeps the wall below the hinge still: a flap object
     // that reaches below its hinge would turn that part the other way (less wave).
-    {
-      const auto& P = s.particles();
-      const auto x = P.position();
-      const auto kind = P.kind();
-      const auto grp = P.group();
-      double lowest = INFINITY;
-      for (std::size_t i = 0; i < P.size(); ++i)
-        if (grp[i] == group_ && kind[i] != kFluid) lowest = std::min(lowest, x[i][D - 1]);
-      const double hinge_z = site.bed + hinge_;
-      if (lowest < hinge_z - 0.5 * s.constants().spacing - 1e-9)
-        throw InputError("/hinge: the flap '" + object_ +
-                         "' reaches down to z = " + waves::format_number(lowest) +
-                         " m, below its hinge at z = " + waves::format_number(hinge_z) +
-                         " m: that part would turn the other way, which the flap's transfer "
-                         "function leaves out; make the flap an object above the hinge and the "
-                         "wall below it a fixed object");
-    }
-    const double g = s.constants().template gravity_vector<D>().norm();
-    if (!(g > 0)) throw InputError("/type: a wavemaker needs gravity (/fluid/gravity)");
-    omega_ = 2 * std::numbers::pi / period_;
-    k_ = waves::wave_number(omega_, depth_used_, g);
+    const double hinge_z = site.bed + hinge_;
+    if (site.lowest < hinge_z - 0.5 * s.constants().spacing - 1e-9)
+      throw InputError("/hinge: the flap '" + object_ +
+                       "' reaches down to z = " + waves::format_number(site.lowest) +
+                       " m, below its hinge at z = " + waves::format_number(hinge_z) +
+                       " m: that part would turn the other way, which the flap's transfer "
+                       "function leaves out; make the flap an object above the hinge and the "
+                       "wall below it a fixed object");
     stroke_ = height_ / waves::flap_height_to_stroke(k_ * depth_used_, hinge_ / depth_used_);
     arm_ = depth_used_ - hinge_;
     hinge_point_ = Vec<D>::Zero();
     hinge_point_[0] = site.face;
-    hinge_point_[D - 1] = site.bed + hinge_;
+    hinge_point_[D - 1] = hinge_z;
     s.add_summary_figure("depth", [this] { return depth_used_; });
     s.add_summary_figure("wave_number", [this] { return k_; });
     s.add_summary_figure("stroke", [this] { return stroke_; });

@@ -28,15 +28,9 @@ class PistonWavemaker final : public Component<D> {
   void setup(SetupContext<D>& s) override {
     group_ = s.object_index(object_);
     const waves::PaddleSite site = waves::find_paddle_site(s, group_, object_);
-    depth_used_ = depth_ > 0 ? depth_ : site.depth;
-    if (!(depth_used_ > 0))
-      throw InputError("/depth: no water stands in front of the paddle '" + object_ +
-                       "' (within 3 dp of its face at x = " + waves::format_number(site.face) +
-                       " m); give the still-water depth");
-    const double g = s.constants().template gravity_vector<D>().norm();
-    if (!(g > 0)) throw InputError("/type: a wavemaker needs gravity (/fluid/gravity)");
-    omega_ = 2 * std::numbers::pi / period_;
-    k_ = waves::wave_number(omega_, depth_used_, g);
+    const waves::PaddleWave wave =
+        waves::paddle_wave(s, site, depth_, period_, "paddle '" + object_ + "'");
+    depth_used_ = wave.depth, omega_ = wave.omega, k_ = wave.k;
     stroke_ = height_ / waves::piston_height_to_stroke(k_ * depth_used_);
     second_ = order_ == 2 ? waves::madsen_second_order_amplitude(height_, k_, depth_used_) : 0;
     s.add_summary_figure("depth", [this] { return depth_used_; });
