@@ -285,9 +285,17 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
     refresh_planes(c);
     for (std::size_t i = 0; i < c.size(); ++i) {
       if (kind[i] != kFluid) continue;
-      for (const Plane& pl : planes_) {
-        const double d = distance(pl, x[i]);
-        if (d >= 0 || d <= -support_ || !foot_inside(pl, x[i], d, 1e-9 * dp_)) continue;
+      hits_.clear();
+      for (std::uint32_t k = 0; k < planes_.size(); ++k) {
+        const double d = distance(planes_[k], x[i]);
+        if (std::abs(d) < support_ && foot_inside(planes_[k], x[i], d, 1e-9 * dp_))
+          hits_.push_back({d, planes_[k].group, k});
+      }
+      const std::size_t crossed = boundaries::crossed_faces(hits_);
+      for (std::size_t h = 0; h < crossed; ++h) {
+        const Plane& pl = planes_[hits_[h].face];
+        const double d = distance(pl, x[i]);  // a first reflection may have cleared it
+        if (d >= 0) continue;
         boundaries::reflect_into_fluid(x[i], u[i], pl.normal, d, motion_, pl.group);
         ++reflected_;
       }
@@ -337,6 +345,7 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
   boundaries::WallObjectMotion<D> motion_;
   int probe_ = -1, crossings_probe_ = -1;
   long reflected_ = 0;
+  std::vector<boundaries::FaceHit> hits_;  // reflect_crossings' scratch (serial)
   Reading<VectorField> x_, u_;
   Reading<ScalarField> p_, rho_, m_;
   Reading<KindColumn> kind_;

@@ -524,13 +524,19 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
     const long before = reflected_;
     for (std::size_t i = 0; i < c.size(); ++i) {
       if (kind[i] != kFluid) continue;
+      hits_.clear();
       for_each_face(x[i], [&](std::uint32_t f) {
-        const auto& e = current_[f];
-        const double delta = (x[i] - e.vertex[0]).dot(e.normal);
-        if (delta >= 0 || delta <= -h_ || !foot_inside(f, x[i])) return;
-        boundaries::reflect_into_fluid(x[i], u[i], e.normal, delta, motion_, group_[f]);
-        ++reflected_;
+        const double delta = (x[i] - current_[f].vertex[0]).dot(current_[f].normal);
+        if (std::abs(delta) < h_ && foot_inside(f, x[i])) hits_.push_back({delta, group_[f], f});
       });
+      const std::size_t crossed = boundaries::crossed_faces(hits_);
+      for (std::size_t k = 0; k < crossed; ++k) {
+        const auto& e = current_[hits_[k].face];
+        const double delta = (x[i] - e.vertex[0]).dot(e.normal);  // may be cleared already
+        if (delta >= 0) continue;
+        boundaries::reflect_into_fluid(x[i], u[i], e.normal, delta, motion_, group_[hits_[k].face]);
+        ++reflected_;
+      }
     }
     boundaries::write_crossing_count(c, crossings_probe_, before, reflected_);
   }
@@ -604,6 +610,7 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
   double last_drift_ = 0, last_min_gamma_ = 1;
   int gamma_probe_ = -1, force_probe_ = -1, crossings_probe_ = -1;
   long reflected_ = 0;
+  std::vector<boundaries::FaceHit> hits_;  // reflect_crossings' scratch (serial)
 };
 
 }  // namespace

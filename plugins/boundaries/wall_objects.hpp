@@ -85,6 +85,33 @@ void reflect_into_fluid(Vec<D>& x, Vec<D>& u, const Vec<D>& n, double delta,
   if (un < 0) u -= (2 * un) * n;
 }
 
+// A wall face over a fluid particle's foot, within reach, and the particle's depth along
+// the face's normal (negative: behind it).
+struct FaceHit {
+  double depth;
+  std::uint32_t group;
+  std::uint32_t face;
+};
+
+// Keeps, per wall object, the hit of its nearest face, and only where the particle is
+// behind that face: that is the face it crossed. A particle in front of an object's face is
+// outside the object even when a farther face of it (the back of a paddle thinner than the
+// reach) has the particle behind; reflecting across that far face would throw fluid through
+// the object. Reorders `hits` and returns how many of them, at its front, are crossed.
+inline std::size_t crossed_faces(std::vector<FaceHit>& hits) {
+  std::size_t kept = 0;
+  for (std::size_t a = 0; a < hits.size(); ++a) {
+    if (hits[a].depth >= 0) continue;
+    bool nearest = true;
+    for (std::size_t b = 0; b < hits.size() && nearest; ++b)
+      nearest = b == a || hits[b].group != hits[a].group ||
+                std::abs(hits[b].depth) > std::abs(hits[a].depth) ||
+                (std::abs(hits[b].depth) == std::abs(hits[a].depth) && hits[b].face > hits[a].face);
+    if (nearest) std::swap(hits[kept++], hits[a]);
+  }
+  return kept;
+}
+
 // Writes the running count of reflections to its probe when this call added any.
 template <int D>
 void write_crossing_count(StepContext<D>& c, int probe, long before, long count) {

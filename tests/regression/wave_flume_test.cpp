@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <numbers>
 
@@ -42,12 +43,15 @@ struct Flume {
   double zone_start = 5, zone_end = 9.7;
   std::vector<double> gauges;
   double end_time = 16;
+  std::string walls = "boundary.dummy";  // ghost and semi-analytic: one marker layer
 };
 
 struct FlumeRun {
   std::map<double, test::GaugeRecord> gauge;
   double initial_mass = 0, final_mass = 0;
   std::size_t initial_fluid = 0, final_fluid = 0;
+  double final_min_x = 0;    // the fluid's, at the end (m)
+  long wall_crossings = -1;  // boundary.ghost's guard: reflections of fluid that crossed a wall
   double omega = 0, k = 0, cg = 0, ramp = 0;
 };
 
@@ -68,6 +72,9 @@ FlumeRun run_flume(const Flume& f) {
            {"period", f.period},
            {"ramp_periods", 2}};
   if (f.order != 1) maker["order"] = f.order;
+  json["components"][4]["type"] = f.walls;
+  if (f.walls != "boundary.dummy" && f.walls != "boundary.dynamic")
+    json["geometry"][1]["layers"] = 1;
   json["components"][6]["x_start"] = f.zone_start;
   json["components"][6]["x_end"] = f.zone_end;
   json["probes"] = nlohmann::json::array();
@@ -97,7 +104,19 @@ FlumeRun run_flume(const Flume& f) {
   o.out_dir = scene.dir.file("out");
   o.progress = false;
   sim->run(o);
-  r.final_mass = fluid_mass(sim->snapshot(), r.final_fluid);
+  const auto end = sim->snapshot();
+  r.final_mass = fluid_mass(end, r.final_fluid);
+  r.final_min_x = INFINITY;
+  for (std::size_t i = 0; i < end.id.size(); ++i)
+    if (end.kind[i] == 0) r.final_min_x = std::min(r.final_min_x, end.position[i][0]);
+  if (f.walls == "boundary.ghost") {
+    std::ifstream in(scene.dir.file("out/probes/ghost_wall_crossings.csv"));
+    std::string line;
+    r.wall_crossings = 0;
+    while (std::getline(in, line))
+      if (!line.empty() && line[0] != 't')
+        r.wall_crossings = std::stol(line.substr(line.find(',') + 1));
+  }
   for (double x : f.gauges)
     r.gauge[x] = test::read_gauge(scene.dir.file("out/probes/" + gauge_name(x) + ".csv"));
   r.omega = 2 * kPi / f.period;
@@ -213,6 +232,25 @@ TEST(WaveFlume, FlapKd1HeightMatchesBiesel) {
   f.end_time = 2 * f.period + 2.0 / 1.5 + 7 * f.period + 0.2;
   const auto r = run_flume(f);
   expect_biesel_height(r, f.height, 0.10, "flap kd = 1.0");
+}
+
+// Ghost walls with the paddle of the shipped scene at d/dp = 10: the paddle (0.1 m) is
+// thinner than the reach of the crossing guard (support 0.15 m), so fluid in front of its
+// face lies within reach of its back face too. Only the nearest face of an object decides
+// whether a particle crossed it; before that, the first step threw the fluid column at the
+// paddle through it. Over the ramp (1 s, 0.6 T), no fluid gets behind the paddle's face
+// (|X| <= S0/2 = 0.031 m) and the guard reflects nothing: the ghosts hold the fluid off.
+TEST(WaveFlume, GhostWallsKeepTheFluidInFrontOfAPaddleThinnerThanTheirReach) {
+  Flume f;
+  f.walls = "boundary.ghost";
+  f.end_time = 1.0;
+  const auto r = run_flume(f);
+  const double half_stroke = 0.5 * 0.06 / 0.982;
+  std::printf("ghost walls: fluid from x = %.4f m, %ld crossings\n", r.final_min_x,
+              r.wall_crossings);
+  EXPECT_GT(r.final_min_x, -half_stroke);
+  EXPECT_EQ(r.wall_crossings, 0);
+  EXPECT_EQ(r.final_fluid, r.initial_fluid);
 }
 
 // Second-order generation (Madsen 1971): at kd = 1.0 with H = 0.1 m (H/L = 0.032, so the
