@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The finer run of docs/validation/waves.md (docs/physics/waves.md 6.10: d/dp >= 20 and H/dp >= 8 with
+# The finer run of docs/validation/waves.md (the specification asks d/dp >= 20 and H/dp >= 8 with
 # H/L <= 0.02): the piston at kd = 1.0, H = 0.06 m, dp = 7.5 mm (d/dp = 66.7, H/dp = 8.0),
 # in an 8 m flume whose damping zone covers 3.3-8.0 m (1.5 wavelengths), for 16.5 s: the
 # 5 periods after the whole train has reached 4 d. 77 000 particles, 230 000 steps: about
