@@ -3,7 +3,7 @@
 # H/L <= 0.02): the piston at kd = 1.0, H = 0.06 m, dp = 7.5 mm (d/dp = 66.7, H/dp = 8.0),
 # in an 8 m flume whose damping zone covers 3.3-8.0 m (1.5 wavelengths), for 16.5 s: the
 # 5 periods after the whole train has reached 4 d. 77 000 particles, 230 000 steps: about
-# 1 h 40 min on 2 cores; it checkpoints every 10 minutes of wall time, so an interrupted run
+# 2 hours on 2 cores; it checkpoints every 10 minutes of wall time, so an interrupted run
 # goes on with `build/bin/flumen resume OUT_DIR/piston_kd1.0_fine`.
 # Usage, from the repository root: bash tools/waves/fine_run.sh [OUT_DIR (default results/waves)] [THREADS (default 2)]
 # then tools/waves/plot_waves.py OUT_DIR docs/validation puts it in the table.
