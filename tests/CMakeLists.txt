@@ -28,7 +28,7 @@ function(flumen_test name label cost)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_dependencies(${name} flumen flumen_kernels flumen_eos flumen_fluid flumen_viscosity
                    flumen_boundaries flumen_integrators flumen_probes flumen_diffusion flumen_motions
-                   flumen_initial flumen_corrections flumen_waves)
+                   flumen_initial flumen_corrections flumen_waves flumen_bodies)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS ${label} TIMEOUT 1500 COST ${cost}
     ENVIRONMENT "FLUMEN_PLUGIN_PATH=;GTEST_COLOR=no;FLUMEN_TEST_THREADS=1")
@@ -93,6 +93,7 @@ flumen_test(regression_tests regression 50 regression/dambreak2d_test.cpp regres
   regression/fused_fluid_pass_test.cpp regression/kernel_values_test.cpp)
 flumen_test(stability_tests stability 100 stability/stability_test.cpp)
 flumen_test(wave_flume_tests regression 150 regression/wave_flume_test.cpp)
+flumen_test(rigid_body_tests regression 120 regression/rigid_body_test.cpp)
 
 # Out-of-tree plugin: install the core to a temporary prefix, build examples/ against it.
 add_test(NAME example_plugin_out_of_tree

@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <random>
 #include <sstream>
+
+#include <Eigen/Geometry>
 
 #include "flumen/cell_linked_list.hpp"
 #include "flumen/error.hpp"
@@ -72,6 +75,31 @@ void bounding_box(GeometryObject& o, int dim, const std::string& file) {
 }
 
 }  // namespace
+
+template <int D>
+Eigen::Matrix<double, D, D> block_rotation(const GeometryObject& o) {
+  Eigen::Matrix<double, D, D> R = Eigen::Matrix<double, D, D>::Identity();
+  if (o.type != "wall_block" || o.params.number("angle") == 0) return R;
+  const double a = o.params.number("angle") * std::numbers::pi / 180;
+  if constexpr (D == 2) {
+    R << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+  } else {
+    const auto& v = o.params.vector("axis");
+    const Eigen::Vector3d axis(v[0], v[1], v[2]);
+    R = Eigen::AngleAxisd(a, axis.normalized()).toRotationMatrix();
+  }
+  return R;
+}
+template <int D>
+Vec<D> block_centre(const GeometryObject& o) {
+  Vec<D> c;
+  for (int d = 0; d < D; ++d) c[d] = 0.5 * (o.lo[d] + o.hi[d]);
+  return c;
+}
+template Eigen::Matrix<double, 2, 2> block_rotation<2>(const GeometryObject&);
+template Eigen::Matrix<double, 3, 3> block_rotation<3>(const GeometryObject&);
+template Vec<2> block_centre<2>(const GeometryObject&);
+template Vec<3> block_centre<3>(const GeometryObject&);
 
 std::vector<GeometryObject> parse_geometry(const Scene& scene) {
   std::vector<GeometryObject> objects;
@@ -231,6 +259,9 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
       std::mt19937_64 random(o.type == "fluid_box" ? o.params.integer("seed") : 1);
       std::uniform_real_distribution<double> uniform(-1.0, 1.0);
       const std::size_t before = x.size();
+      const Eigen::Matrix<double, D, D> turn = block_rotation<D>(o);
+      const bool turned = !turn.isIdentity(0);
+      const Vec<D> centre = block_centre<D>(o);
       for (long kz = 0; kz < n[2]; ++kz)
         for (long ky = 0; ky < n[1]; ++ky)
           for (long kx = 0; kx < n[0]; ++kx) {
@@ -246,6 +277,7 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
                 !inside_mesh(o.mesh, Eigen::Vector3d(xi[0], xi[1], xi[D - 1])))
               continue;
             if (!o.fluid) {
+              if (turned) xi = centre + turn * (xi - centre);
               add(xi, Vec<D>::Zero(), wall_density(xi[D - 1]), kWall, object);
             } else {
               const double depth = hi[D - 1] - xi[D - 1];
@@ -360,7 +392,8 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
           }
     }
   }
-  // Fluid overlapping a wall: a fluid particle within dp/2 of a wall particle.
+  // Fluid overlapping a wall: a fluid particle within dp/2 of a wall particle. A
+  // wall_block with displaces_fluid takes the place of the fluid it overlaps.
   {
     Vec<D> lo = x[0], hi = x[0];
     for (const auto& xi : x) lo = lo.cwiseMin(xi), hi = hi.cwiseMax(xi);
@@ -368,10 +401,22 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
     cells.configure(lo, hi + Vec<D>::Constant(dp), dp);
     cells.build(x);
     const double r2 = 0.25 * dp * dp * (1 - 1e-9);
+    // A displacing block takes the fluid closer than dp to its particles: on a lattice
+    // aligned with the fluid's that is the fluid on its own points, and a turned block
+    // leaves a gap of less than dp rather than fluid pressed against it.
+    const double displaced_r2 = dp * dp * (1 - 1e-9);
+    std::vector<char> displaced(x.size(), 0);
     for (std::size_t i = 0; i < x.size(); ++i) {
       if (kind[i] != kFluid) continue;
       cells.for_each_candidate(x[i], [&](std::uint32_t j) {
-        if (kind[j] != kWall || (x[i] - x[j]).squaredNorm() >= r2) return;
+        if (kind[j] != kWall) return;
+        const auto& wall = objects[group[j]];
+        const double d2 = (x[i] - x[j]).squaredNorm();
+        if (wall.type == "wall_block" && wall.params.boolean("displaces_fluid")) {
+          if (d2 < displaced_r2) displaced[i] = 1;
+          return;
+        }
+        if (d2 >= r2) return;
         std::ostringstream os;
         os << objects[group[i]].path << ": fluid '" << objects[group[i]].name << "' overlaps wall '"
            << objects[group[j]].name << "' (" << objects[group[j]].path
@@ -381,6 +426,14 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
         throw InputError(os.str());
       });
     }
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (displaced[i]) continue;
+      x[kept] = x[i], u[kept] = u[i], rho[kept] = rho[i], kind[kept] = kind[i];
+      group[kept] = group[i];
+      ++kept;
+    }
+    x.resize(kept), u.resize(kept), rho.resize(kept), kind.resize(kept), group.resize(kept);
   }
   p.resize(x.size());
   auto px = p.position();

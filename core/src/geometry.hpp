@@ -1,6 +1,7 @@
 // Particles from the scene's geometry list: boxes, 2D polygons and polylines, STL meshes.
 #pragma once
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -23,6 +24,14 @@ struct GeometryObject {
   std::vector<double> lo, hi;  // bounding box
   std::vector<Triangle> mesh;  // for *_mesh objects
 };
+
+// A wall_block's turn about its centre, (min + max)/2: 2D `angle` (degrees,
+// counter-clockwise), 3D `angle` about `axis`; the identity when angle is 0. Its
+// particles and faces are those of the unturned block, turned.
+template <int D>
+Eigen::Matrix<double, D, D> block_rotation(const GeometryObject& block);
+template <int D>
+Vec<D> block_centre(const GeometryObject& block);
 
 // Validates /geometry (each object against its schema, meshes read and checked:
 // degenerate triangles, a fluid mesh that is not closed); no particles yet.

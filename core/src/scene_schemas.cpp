@@ -79,6 +79,15 @@ const Schema& wall_block_schema() {
       required(vector("min", {}, "m", "lower corner of the solid block")),
       required(
           vector("max", {}, "m", "upper corner; wall particles fill it at (i + 1/2) dp from min")),
+      number("angle", 0, "deg",
+             "turn of the block about its centre (min + max)/2: counter-clockwise in 2D, about "
+             "`axis` in 3D (e.g. a body released tilted)",
+             -360, 360),
+      vector("axis", {0, 1, 0}, "-", "3D: the axis of `angle` (default y)", 3),
+      boolean("displaces_fluid", false,
+              "fluid particles closer than dp to its particles are left out (a floating body "
+              "placed in the water); false: fluid within dp/2 of it is "
+              "an error"),
   };
   return s;
 }

@@ -146,6 +146,26 @@ class SimulationImpl<D>::Setup final : public SetupContext<D> {
   void add_summary_figure(const std::string& name, std::function<double()> value) override {
     sim_.summary_figures_.push_back({name_, name, path_, std::move(value)});
   }
+  void add_integrand(Integrand integrand) override {
+    if (!integrand.save || !integrand.restore || !integrand.drift || !integrand.kick)
+      throw InputError(name_ + " adds an integrand without save, restore, drift and kick");
+    sim_.integrands_.push_back(std::move(integrand));
+  }
+  VectorField request_fluid_force() override {
+    auto& r = sim_.fluid_force_;
+    if (!r.active) {
+      if (sim_.force_stages_set_up_)
+        throw InputError(name_ +
+                         " asks for the fluid force on the wall particles after the "
+                         "force stages were set up; only a rigid_body component may");
+      r.field = sim_.particles_.add_vector("fluid_force", "core");
+      r.active = true;
+      sim_.fluid_force_owner_ = name_;
+    }
+    return r.field;
+  }
+  const FluidForceRequest& fluid_force() const override { return sim_.fluid_force_; }
+  void add_fluid_force_writer() override { sim_.fluid_force_.writers.push_back(name_); }
 
  private:
   SimulationImpl& sim_;
@@ -323,10 +343,21 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
   // The boundary components first: they declare how the walls act, which the fluid,
   // viscosity and correction components ask in their setup(). Stages are then planned in
   // the scene's order of components (their rank), whatever the order of setup.
+  // Then the rigid bodies: they ask the force stages for the fluid force on their walls.
+  auto early = [](const std::string& kind) { return kind == "boundary" || kind == "rigid_body"; };
   for (std::size_t k = 0; k < others.size(); ++k)
     if (others[k].entry->info.kind == "boundary") make(others[k], static_cast<int>(k));
   for (std::size_t k = 0; k < others.size(); ++k)
-    if (others[k].entry->info.kind != "boundary") make(others[k], static_cast<int>(k));
+    if (others[k].entry->info.kind == "rigid_body") make(others[k], static_cast<int>(k));
+  force_stages_set_up_ = true;
+  for (std::size_t k = 0; k < others.size(); ++k)
+    if (!early(others[k].entry->info.kind)) make(others[k], static_cast<int>(k));
+  if (fluid_force_.active && fluid_force_.writers.empty())
+    throw InputError(scene_error(file, "/components",
+                                 fluid_force_owner_ +
+                                     " needs the fluid force on its wall particles, and no "
+                                     "component of the scene writes it: use fluid.wcsph with "
+                                     "particle walls (boundary.dummy or boundary.dynamic)"));
   add_object_placement();
   const bool fluid_only = wall_state_claimed_;
   {

@@ -126,6 +126,10 @@ class SimulationImpl final : public Simulation {
   std::string wall_state_owner_;
   WallTreatment walls_;
   std::string walls_owner_;
+  std::vector<Integrand> integrands_;  // rigid bodies' degrees of freedom
+  FluidForceRequest fluid_force_;
+  std::string fluid_force_owner_;  // the first component that asked for it
+  bool force_stages_set_up_ = false;
   Vec<D> domain_lo_, domain_hi_;
   std::array<bool, 6> open_faces_{};
   std::array<long, 6> outflow_{};  // fluid particles removed through each face

@@ -397,6 +397,7 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
     evaluate_rates(t, keep, terms);
   };
   ictx.time_step = [this]() { return time_step_limit(); };
+  ictx.integrands = &integrands_;
 
   auto wall0 = Clock::now();
   auto last_checkpoint = wall0;

@@ -127,6 +127,15 @@ std::vector<WallSurface<D>> build_wall_surfaces(const std::vector<GeometryObject
       add_box_faces<D>(s, lo, hi, true, o.params.boolean("open_top"), dp);
     } else if (o.type == "wall_block") {
       add_box_faces<D>(s, lo, hi, false, false, dp);
+      const Eigen::Matrix<double, D, D> R = block_rotation<D>(o);
+      if (!R.isIdentity(0)) {
+        const Vec<D> c = block_centre<D>(o);
+        for (auto* list : {&s.faces, &s.elements})
+          for (auto& e : *list) {
+            for (int v = 0; v < e.vertex_count; ++v) e.vertex[v] = c + R * (e.vertex[v] - c);
+            e.normal = R * e.normal;
+          }
+      }
     } else if constexpr (D == 2) {
       if (o.type == "wall_polyline") {
         const auto& xy = o.params.vector("points");

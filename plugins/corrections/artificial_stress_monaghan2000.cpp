@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "corrections.hpp"
+#include "flumen/error.hpp"
 #include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 
@@ -22,6 +23,11 @@ class ArtificialStressMonaghan2000 final : public Component<D> {
         eps_pos_(p.number("epsilon_positive")),
         n_(p.number("exponent")) {}
   void setup(SetupContext<D>& s) override {
+    // Its wall-pair terms do not yet write their reaction on rigid bodies' walls.
+    if (s.fluid_force().active)
+      throw InputError(
+          "the scene has rigid bodies, whose fluid force this component does not "
+          "yet give; use fluid.wcsph, which sums the same terms and gives it");
     const auto& c = s.constants();
     inv_w_dp_ = 1.0 / s.kernel().value(c.spacing, c.smoothing_length);
     stress_ = s.particles().add_scalar(s.instance_field("artificial_stress"), s.component_name());

@@ -1,5 +1,6 @@
 // Pressure term of the momentum equation for fluid particles (seed eq. 32).
 #include "fluid_components.hpp"
+#include "flumen/error.hpp"
 #include "flumen/gradient_correction.hpp"
 #include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
@@ -22,6 +23,11 @@ class MomentumEquation final : public Component<D> {
         exclude_walls_(false),
         corrected_(p.boolean("gradient_correction")) {}
   void setup(SetupContext<D>& s) override {
+    // Its wall-pair terms do not yet write their reaction on rigid bodies' walls.
+    if (s.fluid_force().active)
+      throw InputError(
+          "the scene has rigid bodies, whose fluid force this component does not "
+          "yet give; use fluid.wcsph, which sums the same terms and gives it");
     // Wall particles are neighbours in the sum for particle walls only (the boundary
     // component's decision).
     exclude_walls_ = !s.walls().particles_in_sums;

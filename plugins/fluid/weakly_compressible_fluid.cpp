@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "fluid_components.hpp"
+#include "flumen/error.hpp"
 #include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 
@@ -60,6 +61,17 @@ class WeaklyCompressibleFluid final : public Component<D> {
         const double mu = reduce_max(r.size(), 0.0, [&](std::size_t i) { return r[i]; });
         return h_ / (c0_ + h_ * mu);
       });
+    }
+    // Rigid bodies: the force on every wall particle, the reaction of the pair terms
+    // (docs/physics/coupling.md 7.1); a wall row holds only fluid neighbours.
+    if (const auto& request = s.fluid_force(); request.active) {
+      if (exclude_walls_)
+        throw InputError(
+            "the rigid bodies take their fluid force from the wall particles' "
+            "pair terms, which this wall method keeps out of the sums");
+      loads_ = true;
+      load_ = st.writes(request.field, kWall);
+      s.add_fluid_force_writer();
     }
     const bool diffusion = delta_ > 0;
     st.run([this, diffusion](StepContext<D>& c) {
@@ -139,9 +151,11 @@ class WeaklyCompressibleFluid final : public Component<D> {
                volume_continuity = volume_continuity_, density_product = density_product_;
     double* rate = nullptr;
     if constexpr (Viscosity) rate = c[rate_out_].data();
+    Vec<D>* const load = want_force && loads_ ? c[load_].data() : nullptr;  // on wall particles
     for_each_particle(n, [&](std::size_t i) {
       if constexpr (Viscosity && want_force) rate[i] = 0;
-      if (kind[i] != kFluid) return;
+      const bool wall_row = kind[i] != kFluid;
+      if (wall_row && !load) return;
       const Vec<D> xi = x[i];
       const Vec<D> ui = u[i];
       const double pi = p[i], rhoi = rho[i], pi_term = p_over_rho2[i];
@@ -194,7 +208,7 @@ class WeaklyCompressibleFluid final : public Component<D> {
           const double r2 = xij.squaredNorm();
           const double inv = 1.0 / (r2 + eta2);
           if constexpr (Viscosity && want_force) {
-            if (viscous_walls || !wall) {
+            if (viscous_walls || !(wall || wall_row)) {
               // A branch on the sign of u_ij . x_ij: measured faster than a branch-free form,
               // which pays the division by rho_ij for every pair.
               const double s = ux * inv;
@@ -214,6 +228,10 @@ class WeaklyCompressibleFluid final : public Component<D> {
           for (int d = 0; d < D; ++d) force[d] += scale * xij[d];
         }
       }
+      if (wall_row) {  // m_k a_k = -m_k sum_f m_f (...) F_kf x_kf
+        for (int d = 0; d < D; ++d) load[i][d] = -m[i] * force[d];
+        return;
+      }
       if constexpr (want_force) {
         for (int d = 0; d < D; ++d) a[i][d] -= force[d];
         if constexpr (Viscosity) rate[i] = max_rate;
@@ -230,6 +248,8 @@ class WeaklyCompressibleFluid final : public Component<D> {
   bool exclude_walls_ = false, viscous_walls_ = true, viscosity_ = false;
   double h_ = 0, c0_ = 0, hydro_ = 0, rho0c0_ = 0, rho0g_ = 0;
   std::vector<double> p_over_rho2_, volume_;
+  bool loads_ = false;  // the fluid force on the wall particles is asked for
+  Writing<VectorField> load_;
   ScalarField rate_;
   Reading<VectorField> x_, u_;
   Reading<ScalarField> p_, rho_, m_;

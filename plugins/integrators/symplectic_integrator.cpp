@@ -14,8 +14,9 @@ namespace {
 // corrector with the rates at n+1/2:
 //   u^{n+1} = u^n + dt F^{n+1/2}, x^{n+1} = x^n + dt/2 (u^n + u^{n+1}),
 //   rho^{n+1} = rho^n (2 - eps)/(2 + eps), eps = -(D^{n+1/2}/rho^{n+1/2}) dt.
-// Fluid particles get all three updates, walls only the density. dt = CFL x the core's
-// limits (Monaghan & Kos 1999), evaluated after the rates of step n.
+// Fluid particles get all three updates, walls only the density; the integrands
+// (rigid bodies) the same drifts and kicks as the fluid's positions and velocities. dt = CFL x the
+// core's limits (Monaghan & Kos 1999), evaluated after the rates of step n.
 template <int D>
 class SymplecticIntegrator final : public Component<D> {
  public:
@@ -53,6 +54,10 @@ class SymplecticIntegrator final : public Component<D> {
       x[i] += half * u[i];
       u[i] += half * a[i];
     });
+    // The rigid bodies the same way: X^(n+1/2) = X^n + dt/2 V^n, V^(n+1/2) = V^n + dt/2 A^n.
+    c.save_integrands();
+    c.drift_integrands(half);
+    c.kick_integrands(half);
     c.evaluate_rates(c.time + half);
     for_each_particle(P.size(), [&](std::size_t i) {
       const double eps = -drho[i] / rho[i] * dt;
@@ -61,6 +66,11 @@ class SymplecticIntegrator final : public Component<D> {
       u[i] = u0[i] + dt * a[i];
       x[i] = x0[i] + half * (u0[i] + u[i]);
     });
+    // V^(n+1) = V^n + dt A^(n+1/2), X^(n+1) = X^n + dt/2 V^n + dt/2 V^(n+1).
+    c.restore_integrands();
+    c.drift_integrands(half);
+    c.kick_integrands(dt);
+    c.drift_integrands(half);
     return dt;
   }
   double cfl_, fixed_dt_;

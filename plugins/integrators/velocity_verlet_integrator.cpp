@@ -14,7 +14,8 @@ namespace {
 //   u^{n+1} = u^{n+1/2} + dt/2 F^{n+1},  rho^{n+1} = rho^{n+1/2} + dt/2 D^{n+1}.
 // The velocity-dependent terms (viscosity) see u^{n+1/2}, as in SPHinXsys and in the
 // Verlet scheme of DualSPHysics. Fluid particles get all three updates, walls only the
-// density. The first step evaluates the rates of the initial state once more.
+// density; the integrands (rigid bodies) the same kicks and drifts. The first step evaluates the
+// rates of the initial state once more.
 template <int D>
 class VelocityVerletIntegrator final : public Component<D> {
  public:
@@ -102,7 +103,10 @@ class VelocityVerletIntegrator final : public Component<D> {
       rho[i] += half * drho[i];
       if (kind[i] == kFluid) x[i] += half * u[i];
     });
+    c.drift_integrands(half);
     c.evaluate_rates_as(time + half, keep, RateTerms::acceleration);
+    c.kick_integrands(dt);
+    c.drift_integrands(half);
     for_each_particle(P.size(), [&](std::size_t i) {
       saved[i] = a[i];
       if (kind[i] != kFluid) return;
@@ -141,7 +145,12 @@ class VelocityVerletIntegrator final : public Component<D> {
       x[i] += dt * uh[i];
       u[i] = up[i] = uh[i] + ahead * a[i];
     });
+    // The rigid bodies: V^(n+1/2) = V^n + dt/2 A^n, X^(n+1) = X^n + dt V^(n+1/2), and after
+    // the evaluation V^(n+1) = V^(n+1/2) + dt/2 A^(n+1) (without `predict`'s look-ahead).
+    c.kick_integrands(half);
+    c.drift_integrands(dt);
     c.evaluate_rates_as(time + dt, frozen, RateTerms::all);
+    c.kick_integrands(half);
     // What the state phase changed during the evaluation (a Shepard filter, a wall
     // density clamp or extrapolation) is kept: the second half kick is added to it. The
     // difference is exactly zero where nothing changed, so those values are as before.

@@ -1,6 +1,7 @@
 // Monaghan artificial viscosity (seed eq. 33; Monaghan 1992).
 #include <cmath>
 
+#include "flumen/error.hpp"
 #include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 #include "viscosity.hpp"
@@ -20,6 +21,11 @@ class ArtificialViscosityMonaghan1992 final : public Component<D> {
   explicit ArtificialViscosityMonaghan1992(const Parameters& p)
       : alpha_(p.number("alpha")), beta_(p.number("beta")), walls_(true) {}
   void setup(SetupContext<D>& s) override {
+    // Its wall-pair terms do not yet write their reaction on rigid bodies' walls.
+    if (s.fluid_force().active)
+      throw InputError(
+          "the scene has rigid bodies, whose fluid force this component does not "
+          "yet give; use fluid.wcsph, which sums the same terms and gives it");
     walls_ = s.walls().viscous_wall_particles;  // no-slip with the wall particles or not
     h_ = s.constants().smoothing_length;
     c0_ = s.eos().reference_sound_speed();

@@ -1,6 +1,7 @@
 // Laminar viscosity of Morris, Fox & Zhu (1997), with no-slip dummy walls (Adami 2012).
 #include <cmath>
 
+#include "flumen/error.hpp"
 #include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 #include "viscosity.hpp"
@@ -21,6 +22,11 @@ class LaminarViscosityMorris1997 final : public Component<D> {
  public:
   explicit LaminarViscosityMorris1997(const Parameters& p) : nu_(p.number("nu")), no_slip_(true) {}
   void setup(SetupContext<D>& s) override {
+    // Its wall-pair terms do not yet write their reaction on rigid bodies' walls.
+    if (s.fluid_force().active)
+      throw InputError(
+          "the scene has rigid bodies, whose fluid force this component does not "
+          "yet give; use fluid.wcsph, which sums the same terms and gives it");
     no_slip_ = s.walls().viscous_wall_particles;  // the boundary component's decision
     h_ = s.constants().smoothing_length;
     if (no_slip_) {

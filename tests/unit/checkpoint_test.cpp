@@ -122,6 +122,30 @@ TEST(Checkpoint, KilledAndResumedWaveFlumeEndsAsTheUninterruptedRun) {
         << gauge;
 }
 
+// A rigid body (body.rigid: its pose, velocity, accelerations, loads, contact record and
+// probe clock are its own state): the sinking box, killed while it falls and resumed,
+// reaches the bed and ends as the run never stopped, with the same body probe rows.
+TEST(Checkpoint, KilledAndResumedSinkingBodyEndsAsTheUninterruptedRun) {
+  const std::string scene = std::string(FLUMEN_SOURCE_DIR) + "/configs/sinking_box2d.json" +
+                            " --set discretisation.spacing=0.02 --set run.end_time=1.0" +
+                            " --set output.frame_interval=0 --log-level warn --threads 2";
+  test::TempDir full, cut;
+  ASSERT_EQ(run_flumen("run " + scene + " --out " + full.path().string()).exit_code, 0);
+  const int killed = test::run_then_signal(
+      "run " + scene + " --out " + cut.path().string() + " --checkpoint-interval 0.1",
+      cut.file("checkpoint.bin"), 9, 0.4);
+  ASSERT_EQ(killed, 128 + 9) << "the run ended before the kill";
+  const auto r = run_flumen("resume " + cut.path().string() + " --threads 2 --log-level warn");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(summary(cut)["state_hash"], summary(full)["state_hash"]);
+  EXPECT_EQ(summary(cut)["component_figures"], summary(full)["component_figures"]);
+  EXPECT_GT(summary(full)["component_figures"]["body.rigid"]["max_contact_overlap_m"].get<double>(),
+            0)
+      << "the box did not reach the bed in the run";
+  EXPECT_EQ(test::read_text(cut.file("probes/body_box.csv")),
+            test::read_text(full.file("probes/body_box.csv")));
+}
+
 // SIGINT and SIGTERM stop at the end of the step: a checkpoint, summary.json with status
 // "interrupted", exit 130 or 143; resumed, the run ends as the uninterrupted one.
 TEST(Checkpoint, SigintAndSigtermStopCleanlyWithACheckpoint) {

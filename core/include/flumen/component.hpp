@@ -243,6 +243,28 @@ struct WallTreatment {
   bool viscous_wall_particles = true;
 };
 
+// Degrees of freedom besides the particles that the integrator advances with the same
+// drifts and kicks as the fluid, so that the coupling keeps the integrator's order (a
+// rigid body's pose and velocity, docs/physics/coupling.md 7.2). `drift(dt)` moves the
+// positions by dt times the velocities, `kick(dt)` the velocities by dt times the
+// accelerations of the last rate evaluation that computed forces; `save` keeps the state
+// of the step's start and `restore` returns to it.
+struct Integrand {
+  std::function<void()> save, restore;
+  std::function<void(double dt)> drift, kick;
+};
+
+// The force of the fluid on each wall particle, asked for by the rigid bodies: `field`
+// holds the sum over the wall particle's fluid neighbours of the exact reaction of the
+// pair terms those fluid particles feel from it (N, N per metre of span in 2D; gravity
+// not included; docs/physics/coupling.md 7.1). The force stages that write it name
+// themselves in `writers`. Without a request (`active` false) nothing is computed.
+struct FluidForceRequest {
+  bool active = false;
+  VectorField field{};
+  std::vector<std::string> writers;
+};
+
 // What the integrator drives: rate evaluations and the time step.
 template <int D>
 struct IntegratorContext {
@@ -257,6 +279,28 @@ struct IntegratorContext {
   // rates will be used (StepContext::terms).
   std::function<void(double time, bool keep_neighbours, RateTerms terms)> evaluate_rates_as;
   std::function<double()> time_step;  // after evaluate_rates: the allowed dt
+  // The scene's other degrees of freedom (rigid bodies); an integrator applies to them
+  // the drifts and kicks it applies to the fluid particles' positions and velocities.
+  std::vector<Integrand>* integrands = nullptr;
+  void save_integrands() const {
+    each([](Integrand& b) { b.save(); });
+  }
+  void restore_integrands() const {
+    each([](Integrand& b) { b.restore(); });
+  }
+  void drift_integrands(double dt) const {
+    each([dt](Integrand& b) { b.drift(dt); });
+  }
+  void kick_integrands(double dt) const {
+    each([dt](Integrand& b) { b.kick(dt); });
+  }
+
+ private:
+  template <class F>
+  void each(F f) const {
+    if (integrands)
+      for (auto& b : *integrands) f(b);
+  }
 };
 
 template <int D>
@@ -311,6 +355,19 @@ class SetupContext {
   // A figure of this component that the run prints at its end and writes into
   // summary.json under "component_figures"/<component>/<name> (e.g. a count of fallbacks).
   virtual void add_summary_figure(const std::string& name, std::function<double()> value) = 0;
+  // Degrees of freedom that the integrator advances with the fluid (a rigid body's).
+  virtual void add_integrand(Integrand integrand) = 0;
+  // Asks the force stages for the fluid force on every wall particle (FluidForceRequest)
+  // and returns its field. Components of kind "rigid_body" are set up after the boundary
+  // and before all others, so that the force stages see the request; a later request is
+  // refused.
+  virtual VectorField request_fluid_force() = 0;
+  // For a force stage: what is asked for (`active` false: nothing). A stage that
+  // writes it calls add_fluid_force_writer() and declares writes(request.field, kWall);
+  // a stage that adds fluid-wall pair forces but cannot write their reaction refuses a
+  // scene with an active request.
+  virtual const FluidForceRequest& fluid_force() const = 0;
+  virtual void add_fluid_force_writer() = 0;
 };
 
 // A plugin component of dimension D. It is constructed from validated parameters and

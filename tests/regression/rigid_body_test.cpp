@@ -1,0 +1,271 @@
+// Rigid bodies (issue 15, seed slide 49; docs/physics/coupling.md 7.4): Archimedes, free heave
+// decay, roll stability, a sinking body at rest on the bed, momentum exchange and a floating cube
+// in 3D, each against its analytic statement.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "flumen/plugin_catalog.hpp"
+#include "flumen/simulation.hpp"
+#include "test_support.hpp"
+
+namespace flumen {
+namespace {
+
+constexpr double kRho = 1000, kG = 9.81, kPi = std::numbers::pi;
+
+// A probe file as columns by name.
+struct Table {
+  std::map<std::string, std::vector<double>> column;
+  const std::vector<double>& operator[](const std::string& name) const { return column.at(name); }
+  std::size_t rows() const { return column.empty() ? 0 : column.begin()->second.size(); }
+};
+
+Table read_table(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream header(line);
+  for (std::string name; std::getline(header, name, ',');) names.push_back(name);
+  Table t;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    for (const auto& name : names) {
+      std::getline(row, cell, ',');
+      t.column[name].push_back(std::stod(cell));
+    }
+  }
+  return t;
+}
+
+// The mean of column `name` over t in [t0, t1].
+double mean(const Table& t, const std::string& name, double t0, double t1) {
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < t.rows(); ++i)
+    if (t["t"][i] >= t0 && t["t"][i] <= t1) sum += t[name][i], ++n;
+  return n ? sum / n : NAN;
+}
+
+// Runs the scene; returns the folder of its output (kept by `dir`).
+void run_scene(const nlohmann::json& json, const test::TempDir& dir) {
+  test::write_text(dir.file("scene.json"), json.dump(2));
+  PluginCatalog catalog({FLUMEN_PLUGIN_BUILD_DIR});
+  auto sim = Simulation::create(load_scene(dir.file("scene.json")), catalog);
+  RunOptions o;
+  o.out_dir = dir.file("out");
+  o.progress = false;
+  sim->run(o);
+}
+
+Table body_probe(const test::TempDir& dir, const std::string& object = "box") {
+  return read_table(dir.file("out/probes/body_" + object + ".csv"));
+}
+
+// Archimedes (docs/physics/coupling.md 7.4): the shipped box, B = 0.4 m, density 500, starts at its
+// draft D = M/(rho0 B) = 0.1 m; over the last second its mean draft is within 2 % of D
+// and the fluid's vertical force within 1 % of its weight.
+TEST(RigidBody, BoxOfHalfTheWaterDensityFloatsAtItsArchimedesDraft) {
+  auto json = test::shipped_scene("floating_box2d.json");
+  json["probes"] = nlohmann::json::array();
+  const test::TempDir dir;
+  run_scene(json, dir);
+  const Table b = body_probe(dir);
+  const double B = 0.4, H = 0.2, M = 500 * B * H, D = M / (kRho * B), surface = 0.5;
+  const double t1 = json["run"]["end_time"], t0 = t1 - 1;
+  const double draft = surface - (mean(b, "y", t0, t1) - H / 2);
+  EXPECT_NEAR(draft, D, 0.02 * D) << "draft " << draft << " m, Archimedes " << D << " m";
+  const double fy = mean(b, "fy", t0, t1);
+  EXPECT_NEAR(fy, M * kG, 0.01 * M * kG) << "fluid force " << fy << " N/m, weight " << M * kG;
+  EXPECT_NEAR(mean(b, "x", t0, t1), 1.0, 0.01) << "the box drifted sideways";
+}
+
+// Free heave decay (docs/physics/coupling.md 7.4): the shipped decay flume, a box of
+// B = 0.4 m, height 0.4 m, density 500 (draft D = 0.2 m) in heave only, released 0.1 D
+// below its equilibrium (bottom at 0.28 m instead of 0.3 m) in a tank whose ends damp the
+// waves it radiates. The box oscillates about its rest level z_eq (the
+// mean over the last second, within 2 % of D of Archimedes') with the period
+// T_n = 2 pi sqrt((M + a33)/(rho0 g B)), a33 = C_A rho0 pi (B/2)^2 / 2 with C_A = 1.51 for
+// the double body B x 2D, a square (DNV-RP-C205 table A-1): T_n = 1.33 s. The heave is
+// strongly damped (the box radiates waves): after two periods it is within the tank's
+// sloshing, so the period is taken from the first four turning points (the zero
+// crossings of the heave velocity; for a damped oscillator they are half a period apart,
+// as the zero crossings of z - z_eq are): within 15 % of T_n. Each turning point is
+// nearer z_eq than the one before, and none exceeds the initial displacement.
+TEST(RigidBody, FreeHeaveDecayHasTheNaturalPeriodAndDecays) {
+  auto json = test::shipped_scene("heave_decay2d.json");
+  const test::TempDir dir;
+  run_scene(json, dir);
+  const Table b = body_probe(dir);
+  const double B = 0.4, M = 500 * B * 0.4, D = M / (kRho * B);
+  const double a33 = 0.5 * 1.51 * kRho * kPi * (B / 2) * (B / 2);
+  const double Tn = 2 * kPi * std::sqrt((M + a33) / (kRho * kG * B));
+  const double z_eq = mean(b, "y", 3.0, 4.0);
+  EXPECT_NEAR(z_eq, 0.5 - D + 0.2, 0.02 * D) << "rest level against Archimedes";
+  std::vector<double> turns, swings;  // times and |z - z_eq| at the turning points
+  for (std::size_t i = 1; i < b.rows() && turns.size() < 4; ++i) {
+    const double v0 = b["vy"][i - 1], v1 = b["vy"][i];
+    if (b["t"][i - 1] <= 0 || (v0 < 0) == (v1 < 0)) continue;
+    turns.push_back(b["t"][i - 1] + (b["t"][i] - b["t"][i - 1]) * v0 / (v0 - v1));
+    swings.push_back(std::abs(b["y"][i] - z_eq));
+  }
+  ASSERT_EQ(turns.size(), 4u) << "fewer than four turning points";
+  const double period = 0.5 * ((turns[2] - turns[0]) + (turns[3] - turns[1]));
+  EXPECT_NEAR(period, Tn, 0.15 * Tn) << "heave period " << period << " s, T_n " << Tn << " s";
+  for (std::size_t k = 1; k < swings.size(); ++k)
+    EXPECT_LT(swings[k], swings[k - 1]) << "turning point " << k << " is further from z_eq";
+  EXPECT_LT(swings[0], 0.1 * D) << "the first swing exceeded the initial displacement";
+}
+
+// Roll (docs/physics/coupling.md 7.4): GM = KB + BM - KG with BM = B^2/(12 D). The shipped box (B =
+// 0.4, H = 0.2, D = 0.1: GM = 0.05 + 0.133 - 0.1 = +0.083 m) released at 10 degrees swings back
+// through upright and settles about it; a tall narrow box (B = 0.2, H = 0.4, D = 0.2: GM = 0.1 +
+// 0.017 - 0.2 = -0.083 m) released at 10 degrees capsizes onto its side.
+void tilt_history(double beam, double height, double end_time, std::vector<double>& tilt,
+                  std::vector<double>& t) {
+  auto json = test::shipped_scene("floating_box2d.json");
+  json["geometry"][2]["min"] = {1.0 - beam / 2, 0.5 - height / 2};
+  json["geometry"][2]["max"] = {1.0 + beam / 2, 0.5 + height / 2};
+  json["geometry"][2]["angle"] = 10;
+  json["probes"] = nlohmann::json::array();
+  json["run"]["end_time"] = end_time;
+  const test::TempDir dir;
+  run_scene(json, dir);
+  const Table b = body_probe(dir);
+  for (std::size_t i = 0; i < b.rows(); ++i) {
+    t.push_back(b["t"][i]);
+    tilt.push_back(10 + b["angle"][i] * 180 / kPi);  // the probe's angle is from the build
+  }
+}
+
+TEST(RigidBody, BoxWithPositiveMetacentricHeightRightsItself) {
+  std::vector<double> tilt, t;
+  tilt_history(0.4, 0.2, 3.0, tilt, t);
+  double late = 0, first_min = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < 1.0) first_min = std::min(first_min, tilt[i]);
+    if (t[i] > 2.0) late = std::max(late, std::abs(tilt[i]));
+  }
+  EXPECT_LT(first_min, 0) << "the box did not swing back through upright";
+  EXPECT_GT(first_min, -10) << "the first swing grew";
+  EXPECT_LT(late, 3) << "after 2 s the box is not upright within 3 degrees";
+}
+
+TEST(RigidBody, TallBoxWithNegativeMetacentricHeightCapsizes) {
+  std::vector<double> tilt, t;
+  tilt_history(0.2, 0.4, 3.0, tilt, t);
+  double late = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] > 2.0) late += std::abs(tilt[i]), ++n;
+  late /= n;
+  EXPECT_NEAR(late, 90, 15) << "after 2 s the tall box should lie on its side";
+}
+
+// A dense box sinks and rests on the bed (issue 15, point 2): the shipped sinking box
+// (0.2 m x 0.1 m, density 2000), here at dp = 0.02 m (the shipped 0.01 m behaves the same:
+// docs/validation/bodies.md), reaches the bed at about 0.75 s. From 1.5 s
+// on, its lowest particle is never more than 0.1 dp deeper than half a spacing above the
+// bed (its cell on the bed face), and its position changes by less than 0.1 dp.
+TEST(RigidBody, SinkingBoxComesToRestOnTheBedWithoutPenetrating) {
+  auto json = test::shipped_scene("sinking_box2d.json");
+  json["discretisation"]["spacing"] = 0.02;
+  const test::TempDir dir;
+  run_scene(json, dir);
+  const Table b = body_probe(dir);
+  const double dp = json["discretisation"]["spacing"], H = 0.1;
+  double lo_y = INFINITY, hi_y = -INFINITY, lo_x = INFINITY, hi_x = -INFINITY;
+  for (std::size_t i = 0; i < b.rows(); ++i) {
+    if (b["t"][i] < 1.5) continue;
+    lo_y = std::min(lo_y, b["y"][i]), hi_y = std::max(hi_y, b["y"][i]);
+    lo_x = std::min(lo_x, b["x"][i]), hi_x = std::max(hi_x, b["x"][i]);
+  }
+  ASSERT_TRUE(std::isfinite(lo_y)) << "no probe rows after 1.5 s";
+  // The lowest particle centre is at y - H/2 + dp/2; the bed face at 0.
+  EXPECT_GT(lo_y - H / 2, -0.1 * dp) << "the box sank into the bed";
+  EXPECT_LT(hi_y - H / 2, 0.1 * dp) << "the box is not on the bed";
+  EXPECT_LT(hi_y - lo_y, 0.1 * dp) << "vertical jitter at rest";
+  EXPECT_LT(hi_x - lo_x, 0.1 * dp) << "the box slides on the bed";
+}
+
+// Momentum exchange (docs/physics/coupling.md 7.4): a body of the water's density moving through
+// water at rest, in a domain periodic in x and y without gravity, so that no external force acts:
+// the fluid's momentum plus M V stays what it was, to the probes' 10 digits.
+TEST(RigidBody, FluidAndBodyMomentumIsConserved) {
+  nlohmann::json json = test::shipped_scene("floating_box2d.json");
+  json["fluid"]["gravity"] = {0, 0};
+  json["fluid"]["expected_speed"] = 0.5;
+  json["domain"] = {{"min", {0, 0}}, {"max", {1.0, 1.0}}, {"periodic", "xy"}};
+  json["geometry"] = {{{"type", "fluid_box"},
+                       {"name", "water"},
+                       {"min", {0, 0}},
+                       {"max", {1.0, 1.0}},
+                       {"hydrostatic", false}},
+                      {{"type", "wall_block"},
+                       {"name", "box"},
+                       {"min", {0.4, 0.4}},
+                       {"max", {0.6, 0.6}},
+                       {"displaces_fluid", true}}};
+  json["components"][2] = {{"type", "body.rigid"},   {"object", "box"},         {"density", 1000},
+                           {"velocity", {0.2, 0.1}}, {"angular_velocity", 1.0}, {"interval", 0.0}};
+  json["probes"] = {{{"type", "probe.conservation"}, {"name", "conservation"}, {"interval", 0.0}}};
+  json["run"]["end_time"] = 0.5;
+  const test::TempDir dir;
+  run_scene(json, dir);
+  const Table b = body_probe(dir);
+  const Table f = read_table(dir.file("out/probes/conservation.csv"));
+  ASSERT_EQ(b.rows(), f.rows());
+  const double M = 1000 * 0.2 * 0.2;
+  const double px0 = f["px"][0] + M * b["vx"][0], py0 = f["py"][0] + M * b["vy"][0];
+  double worst = 0, exchanged = 0;
+  for (std::size_t i = 0; i < b.rows(); ++i) {
+    worst = std::max({worst, std::abs(f["px"][i] + M * b["vx"][i] - px0),
+                      std::abs(f["py"][i] + M * b["vy"][i] - py0)});
+    exchanged = std::max(exchanged, std::abs(M * (b["vx"][i] - b["vx"][0])));
+  }
+  EXPECT_GT(exchanged, 0.1 * M * 0.2) << "the fluid barely slowed the body: no exchange to test";
+  EXPECT_LT(worst, 1e-8 * M * 0.2) << "fluid + body momentum changed by " << worst << " kg m/s";
+}
+
+// 3D, six degrees of freedom (docs/physics/coupling.md 7.4): the shipped cube (a = 0.24 m, density
+// 500, a/dp = 6) floats at its draft D = a/2 within 2 % over its second second, with the
+// fluid force within 1 % of its weight; upright it has GM = a/4 + a/6 - a/2 = -a/12 < 0,
+// so released 10 degrees tilted about y it turns further, past 20 degrees, without
+// capsizing (its stable floating position has an edge down, 45 degrees).
+TEST(RigidBody, FloatingCubeHasItsArchimedesDraftAndTurnsAsItsMetacentricHeightSays) {
+  const double a = 0.24, M = 500 * a * a * a, D = M / (kRho * a * a), surface = 0.4;
+  {
+    auto json = test::shipped_scene("floating_cube3d.json");
+    json["run"]["end_time"] = 2.0;
+    const test::TempDir dir;
+    run_scene(json, dir);
+    const Table b = body_probe(dir, "cube");
+    const double draft = surface - (mean(b, "z", 1.0, 2.0) - a / 2);
+    EXPECT_NEAR(draft, D, 0.02 * D) << "draft " << draft << " m, Archimedes " << D << " m";
+    const double fz = mean(b, "fz", 1.0, 2.0);
+    EXPECT_NEAR(fz, M * kG, 0.01 * M * kG) << "fluid force " << fz << " N, weight " << M * kG;
+  }
+  {
+    auto json = test::shipped_scene("floating_cube3d.json");
+    json["geometry"][2]["angle"] = 10;
+    json["run"]["end_time"] = 2.0;
+    const test::TempDir dir;
+    run_scene(json, dir);
+    const Table b = body_probe(dir, "cube");
+    double largest = 0;
+    for (std::size_t i = 0; i < b.rows(); ++i)
+      largest = std::max(largest, std::abs(10 + b["pitch"][i] * 180 / kPi));
+    EXPECT_GT(largest, 20) << "the cube, unstable upright, did not turn away from it";
+    EXPECT_LT(largest, 80) << "the cube capsized";
+  }
+}
+
+}  // namespace
+}  // namespace flumen
