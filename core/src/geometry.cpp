@@ -423,6 +423,8 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
            << "): particles closer than dp/2 near (";
         for (int d = 0; d < D; ++d) os << (d ? ", " : "") << x[i][d];
         os << ")";
+        if (wall.type == "wall_block")
+          os << "; a wall_block with \"displaces_fluid\": true takes the place of the fluid";
         throw InputError(os.str());
       });
     }

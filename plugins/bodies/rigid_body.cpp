@@ -64,8 +64,10 @@ class RigidBody final : public Component<D> {
         interval_(p.number("interval")) {}
 
   void setup(SetupContext<D>& s) override {
-    if ((density_ > 0) == (mass_ > 0))
-      throw InputError("/density: give the body's density or its mass, one of the two");
+    if (density_ > 0 && mass_ > 0)
+      throw InputError("/mass: give the body's density or its mass, not both");
+    if (!(density_ > 0) && !(mass_ > 0))
+      throw InputError("/density: give the body's density (kg/m^3) or its mass (kg; kg/m in 2D)");
     group_ = s.object_index(object_);
     if (!s.walls().particles_in_sums)
       throw InputError(

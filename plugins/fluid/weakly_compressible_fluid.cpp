@@ -1,6 +1,7 @@
 // The weakly compressible fluid in one pass over the neighbours: continuity, pressure
 // gradient, artificial viscosity and density diffusion (docs/physics/fluid.md 2.12).
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "fluid_components.hpp"
@@ -152,10 +153,14 @@ class WeaklyCompressibleFluid final : public Component<D> {
     double* rate = nullptr;
     if constexpr (Viscosity) rate = c[rate_out_].data();
     Vec<D>* const load = want_force && loads_ ? c[load_].data() : nullptr;  // on wall particles
-    for_each_particle(n, [&](std::size_t i) {
+    // The row of particle i; with WallRows also the rows of the wall particles (the fluid
+    // force on them, for rigid bodies), compiled apart so that a scene without bodies
+    // runs the loop without them.
+    auto row = [&](std::size_t i, auto wall_rows) {
+      constexpr bool WallRows = decltype(wall_rows)::value;
       if constexpr (Viscosity && want_force) rate[i] = 0;
-      const bool wall_row = kind[i] != kFluid;
-      if (wall_row && !load) return;
+      const bool wall_row = WallRows && kind[i] != kFluid;
+      if (!WallRows && kind[i] != kFluid) return;
       const Vec<D> xi = x[i];
       const Vec<D> ui = u[i];
       const double pi = p[i], rhoi = rho[i], pi_term = p_over_rho2[i];
@@ -228,10 +233,11 @@ class WeaklyCompressibleFluid final : public Component<D> {
           for (int d = 0; d < D; ++d) force[d] += scale * xij[d];
         }
       }
-      if (wall_row) {  // m_k a_k = -m_k sum_f m_f (...) F_kf x_kf
-        for (int d = 0; d < D; ++d) load[i][d] = -m[i] * force[d];
-        return;
-      }
+      if constexpr (WallRows)
+        if (wall_row) {  // m_k a_k = -m_k sum_f m_f (...) F_kf x_kf
+          for (int d = 0; d < D; ++d) load[i][d] = -m[i] * force[d];
+          return;
+        }
       if constexpr (want_force) {
         for (int d = 0; d < D; ++d) a[i][d] -= force[d];
         if constexpr (Viscosity) rate[i] = max_rate;
@@ -241,7 +247,11 @@ class WeaklyCompressibleFluid final : public Component<D> {
         if constexpr (Diffusion) rate_i += diffusion_coef * diffusion;
         drho[i] += rate_i;
       }
-    });
+    };
+    if (load)
+      for_each_particle(n, [&](std::size_t i) { row(i, std::true_type{}); });
+    else
+      for_each_particle(n, [&](std::size_t i) { row(i, std::false_type{}); });
   }
   bool volume_continuity_, density_product_, hydrostatic_, riemann_;
   double alpha_, beta_, delta_;

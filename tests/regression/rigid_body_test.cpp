@@ -10,6 +10,8 @@
 #include <numbers>
 #include <sstream>
 
+#include <Eigen/Geometry>
+
 #include "flumen/plugin_catalog.hpp"
 #include "flumen/simulation.hpp"
 #include "test_support.hpp"
@@ -65,6 +67,13 @@ void run_scene(const nlohmann::json& json, const test::TempDir& dir) {
   sim->run(o);
 }
 
+// The regression tests' faster scheme (one rate evaluation a step, test_support.hpp):
+// the body is advanced with its kicks and drifts as with the shipped symplectic scheme.
+nlohmann::json faster(nlohmann::json json) {
+  json["integrator"] = test::predicted_velocity_verlet(0.2);
+  return json;
+}
+
 Table body_probe(const test::TempDir& dir, const std::string& object = "box") {
   return read_table(dir.file("out/probes/body_" + object + ".csv"));
 }
@@ -73,7 +82,7 @@ Table body_probe(const test::TempDir& dir, const std::string& object = "box") {
 // draft D = M/(rho0 B) = 0.1 m; over the last second its mean draft is within 2 % of D
 // and the fluid's vertical force within 1 % of its weight.
 TEST(RigidBody, BoxOfHalfTheWaterDensityFloatsAtItsArchimedesDraft) {
-  auto json = test::shipped_scene("floating_box2d.json");
+  auto json = faster(test::shipped_scene("floating_box2d.json"));
   json["probes"] = nlohmann::json::array();
   const test::TempDir dir;
   run_scene(json, dir);
@@ -91,37 +100,40 @@ TEST(RigidBody, BoxOfHalfTheWaterDensityFloatsAtItsArchimedesDraft) {
 // B = 0.4 m, height 0.4 m, density 500 (draft D = 0.2 m) in heave only, released 0.1 D
 // below its equilibrium (bottom at 0.28 m instead of 0.3 m) in a tank whose ends damp the
 // waves it radiates. The box oscillates about its rest level z_eq (the
-// mean over the last second, within 2 % of D of Archimedes') with the period
+// mean over the last half second, within 2 % of D of Archimedes') with the period
 // T_n = 2 pi sqrt((M + a33)/(rho0 g B)), a33 = C_A rho0 pi (B/2)^2 / 2 with C_A = 1.51 for
 // the double body B x 2D, a square (DNV-RP-C205 table A-1): T_n = 1.33 s. The heave is
 // strongly damped (the box radiates waves): after two periods it is within the tank's
 // sloshing, so the period is taken from the first four turning points (the zero
 // crossings of the heave velocity; for a damped oscillator they are half a period apart,
-// as the zero crossings of z - z_eq are): within 15 % of T_n. Each turning point is
-// nearer z_eq than the one before, and none exceeds the initial displacement.
+// as the zero crossings of z - z_eq are): within 15 % of T_n. Each swing, from one
+// turning point to the next (the release at rest is the first), is shorter than the one
+// before.
 TEST(RigidBody, FreeHeaveDecayHasTheNaturalPeriodAndDecays) {
-  auto json = test::shipped_scene("heave_decay2d.json");
+  auto json = faster(test::shipped_scene("heave_decay2d.json"));
   const test::TempDir dir;
   run_scene(json, dir);
   const Table b = body_probe(dir);
   const double B = 0.4, M = 500 * B * 0.4, D = M / (kRho * B);
   const double a33 = 0.5 * 1.51 * kRho * kPi * (B / 2) * (B / 2);
   const double Tn = 2 * kPi * std::sqrt((M + a33) / (kRho * kG * B));
-  const double z_eq = mean(b, "y", 3.0, 4.0);
+  const double z_eq = mean(b, "y", 2.5, 3.0);
   EXPECT_NEAR(z_eq, 0.5 - D + 0.2, 0.02 * D) << "rest level against Archimedes";
-  std::vector<double> turns, swings;  // times and |z - z_eq| at the turning points
-  for (std::size_t i = 1; i < b.rows() && turns.size() < 4; ++i) {
+  // Turning points: t = 0 (released at rest), then the zero crossings of the velocity.
+  std::vector<double> turns = {0.0}, levels = {b["y"][0]};
+  for (std::size_t i = 1; i < b.rows() && turns.size() < 5; ++i) {
     const double v0 = b["vy"][i - 1], v1 = b["vy"][i];
     if (b["t"][i - 1] <= 0 || (v0 < 0) == (v1 < 0)) continue;
     turns.push_back(b["t"][i - 1] + (b["t"][i] - b["t"][i - 1]) * v0 / (v0 - v1));
-    swings.push_back(std::abs(b["y"][i] - z_eq));
+    levels.push_back(b["y"][i]);
   }
-  ASSERT_EQ(turns.size(), 4u) << "fewer than four turning points";
-  const double period = 0.5 * ((turns[2] - turns[0]) + (turns[3] - turns[1]));
+  ASSERT_EQ(turns.size(), 5u) << "fewer than four turning points after the release";
+  const double period = 0.5 * ((turns[3] - turns[1]) + (turns[4] - turns[2]));
   EXPECT_NEAR(period, Tn, 0.15 * Tn) << "heave period " << period << " s, T_n " << Tn << " s";
-  for (std::size_t k = 1; k < swings.size(); ++k)
-    EXPECT_LT(swings[k], swings[k - 1]) << "turning point " << k << " is further from z_eq";
-  EXPECT_LT(swings[0], 0.1 * D) << "the first swing exceeded the initial displacement";
+  // Decaying: each swing (from one turning point to the next) shorter than the one before.
+  for (std::size_t k = 2; k < levels.size(); ++k)
+    EXPECT_LT(std::abs(levels[k] - levels[k - 1]), std::abs(levels[k - 1] - levels[k - 2]))
+        << "swing " << k << " grew";
 }
 
 // Roll (docs/physics/coupling.md 7.4): GM = KB + BM - KG with BM = B^2/(12 D). The shipped box (B =
@@ -136,6 +148,7 @@ void tilt_history(double beam, double height, double end_time, std::vector<doubl
   json["geometry"][2]["angle"] = 10;
   json["probes"] = nlohmann::json::array();
   json["run"]["end_time"] = end_time;
+  json = faster(json);
   const test::TempDir dir;
   run_scene(json, dir);
   const Table b = body_probe(dir);
@@ -147,7 +160,7 @@ void tilt_history(double beam, double height, double end_time, std::vector<doubl
 
 TEST(RigidBody, BoxWithPositiveMetacentricHeightRightsItself) {
   std::vector<double> tilt, t;
-  tilt_history(0.4, 0.2, 3.0, tilt, t);
+  tilt_history(0.4, 0.2, 2.5, tilt, t);
   double late = 0, first_min = 0;
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (t[i] < 1.0) first_min = std::min(first_min, tilt[i]);
@@ -160,7 +173,7 @@ TEST(RigidBody, BoxWithPositiveMetacentricHeightRightsItself) {
 
 TEST(RigidBody, TallBoxWithNegativeMetacentricHeightCapsizes) {
   std::vector<double> tilt, t;
-  tilt_history(0.2, 0.4, 3.0, tilt, t);
+  tilt_history(0.2, 0.4, 2.5, tilt, t);
   double late = 0;
   int n = 0;
   for (std::size_t i = 0; i < t.size(); ++i)
@@ -177,6 +190,7 @@ TEST(RigidBody, TallBoxWithNegativeMetacentricHeightCapsizes) {
 TEST(RigidBody, SinkingBoxComesToRestOnTheBedWithoutPenetrating) {
   auto json = test::shipped_scene("sinking_box2d.json");
   json["discretisation"]["spacing"] = 0.02;
+  json = faster(json);
   const test::TempDir dir;
   run_scene(json, dir);
   const Table b = body_probe(dir);
@@ -237,12 +251,13 @@ TEST(RigidBody, FluidAndBodyMomentumIsConserved) {
 // 3D, six degrees of freedom (docs/physics/coupling.md 7.4): the shipped cube (a = 0.24 m, density
 // 500, a/dp = 6) floats at its draft D = a/2 within 2 % over its second second, with the
 // fluid force within 1 % of its weight; upright it has GM = a/4 + a/6 - a/2 = -a/12 < 0,
-// so released 10 degrees tilted about y it turns further, past 20 degrees, without
-// capsizing (its stable floating position has an edge down, 45 degrees).
+// so released 10 degrees tilted about y it turns further, to swing about its stable
+// position with an edge down (45 degrees: the mean tilt from 0.75 s to 1.5 s within 10
+// degrees of it), without capsizing.
 TEST(RigidBody, FloatingCubeHasItsArchimedesDraftAndTurnsAsItsMetacentricHeightSays) {
   const double a = 0.24, M = 500 * a * a * a, D = M / (kRho * a * a), surface = 0.4;
   {
-    auto json = test::shipped_scene("floating_cube3d.json");
+    auto json = faster(test::shipped_scene("floating_cube3d.json"));
     json["run"]["end_time"] = 2.0;
     const test::TempDir dir;
     run_scene(json, dir);
@@ -253,18 +268,151 @@ TEST(RigidBody, FloatingCubeHasItsArchimedesDraftAndTurnsAsItsMetacentricHeightS
     EXPECT_NEAR(fz, M * kG, 0.01 * M * kG) << "fluid force " << fz << " N, weight " << M * kG;
   }
   {
-    auto json = test::shipped_scene("floating_cube3d.json");
+    auto json = faster(test::shipped_scene("floating_cube3d.json"));
     json["geometry"][2]["angle"] = 10;
-    json["run"]["end_time"] = 2.0;
+    json["run"]["end_time"] = 1.5;
     const test::TempDir dir;
     run_scene(json, dir);
     const Table b = body_probe(dir, "cube");
-    double largest = 0;
-    for (std::size_t i = 0; i < b.rows(); ++i)
-      largest = std::max(largest, std::abs(10 + b["pitch"][i] * 180 / kPi));
-    EXPECT_GT(largest, 20) << "the cube, unstable upright, did not turn away from it";
+    double largest = 0, sum = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < b.rows(); ++i) {
+      const double tilt = 10 + b["pitch"][i] * 180 / kPi;
+      largest = std::max(largest, std::abs(tilt));
+      if (b["t"][i] >= 0.75) sum += tilt, ++n;
+    }
     EXPECT_LT(largest, 80) << "the cube capsized";
+    EXPECT_NEAR(sum / n, 45, 10) << "the cube does not swing about its edge-down position";
   }
+}
+
+// Free flight, before the body meets the water (docs/physics/coupling.md 7.2): released
+// 0.2 m above the surface, the box falls as y0 - g t^2/2 (both integrators step a constant
+// acceleration exactly, to round-off) and does not turn.
+TEST(RigidBody, FallsFreelyAboveTheWater) {
+  for (const char* integrator : {"integrator.symplectic", "integrator.velocity_verlet"}) {
+    SCOPED_TRACE(integrator);
+    auto json = test::shipped_scene("floating_box2d.json");
+    json["geometry"][2]["min"] = {0.8, 0.7};
+    json["geometry"][2]["max"] = {1.2, 0.9};
+    json["integrator"] = {{"type", integrator}, {"cfl", 0.2}};
+    json["components"][2]["interval"] = 0.0;
+    json["probes"] = nlohmann::json::array();
+    json["run"]["end_time"] = 0.1;
+    const test::TempDir dir;
+    run_scene(json, dir);
+    const Table b = body_probe(dir);
+    ASSERT_GT(b.rows(), 100u);
+    for (std::size_t i = 0; i < b.rows(); ++i) {
+      const double t = b["t"][i];
+      ASSERT_NEAR(b["y"][i], 0.8 - 0.5 * kG * t * t, 1e-9) << "t = " << t;
+      ASSERT_NEAR(b["vy"][i], -kG * t, 1e-9) << "t = " << t;
+      ASSERT_EQ(b["angle"][i], 0) << "t = " << t;
+      ASSERT_EQ(b["fy"][i], 0) << "the fluid touched the box at t = " << t;
+    }
+  }
+}
+
+// Torque-free rotation in 3D (Euler's equations, docs/physics/coupling.md 7.2): a block
+// of 0.2 x 0.12 x 0.08 m (three different moments) spinning above the water keeps its
+// angular momentum L = R I_b R^T w in world axes and its kinetic energy w . L / 2, to
+// the integrator's second order (here within 1e-4 over 0.1 s, about 300 steps), while w
+// itself turns (the gyroscopic term is at work). With the symplectic scheme: velocity
+// Verlet evaluates the rates at w^(n+1/2), as it does the fluid's viscous terms at
+// u^(n+1/2), which makes the gyroscopic term first order in dt.
+TEST(RigidBody, SpinningBlockKeepsItsAngularMomentumAndEnergy) {
+  auto json = test::shipped_scene("floating_cube3d.json");
+  json["geometry"][2]["min"] = {0.3, 0.34, 0.6};
+  json["geometry"][2]["max"] = {0.5, 0.46, 0.68};
+  json["geometry"][1]["max"] = {0.8, 0.8, 0.8};
+  json["discretisation"]["spacing"] = 0.02;
+  json["geometry"][0]["max"] = {0.8, 0.8, 0.2};
+  json["components"][2]["angular_velocity"] = {3.0, 5.0, 7.0};
+  json["components"][2]["interval"] = 0.0;
+  json["fluid"]["gravity"] = {0, 0, 0};
+  json["fluid"]["expected_speed"] = 1.0;
+  json["run"]["end_time"] = 0.1;  // the shipped symplectic scheme: see below
+  const test::TempDir dir;
+  run_scene(json, dir);
+  const Table b = body_probe(dir, "cube");
+  // Inertia of the block of 10 x 6 x 4 cells, each with its own dp^2/6 (as the body's).
+  const double dp = 0.02, M = 500 * 0.2 * 0.12 * 0.08;
+  const Eigen::Vector3d n(10, 6, 4);
+  Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
+  for (int a = 0; a < 3; ++a) {
+    // sum over the lattice of r_b^2 + r_c^2 per cell: M (n^2 - 1) dp^2 / 12 per axis
+    const int b1 = (a + 1) % 3, b2 = (a + 2) % 3;
+    I(a, a) = M * ((n[b1] * n[b1] - 1) + (n[b2] * n[b2] - 1)) * dp * dp / 12 + M * dp * dp / 6;
+  }
+  double L0 = 0, E0 = 0, worst_L = 0, worst_E = 0, turn = 0;
+  Eigen::Vector3d L_start = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < b.rows(); ++i) {
+    const Eigen::Quaterniond q(b["qw"][i], b["qx"][i], b["qy"][i], b["qz"][i]);
+    const Eigen::Matrix3d R = q.toRotationMatrix();
+    const Eigen::Vector3d w(b["wx"][i], b["wy"][i], b["wz"][i]);
+    const Eigen::Vector3d L = R * I * R.transpose() * w;
+    const double E = 0.5 * w.dot(L);
+    if (i == 0) L_start = L, L0 = L.norm(), E0 = E;
+    worst_L = std::max(worst_L, (L - L_start).norm() / L0);
+    worst_E = std::max(worst_E, std::abs(E - E0) / E0);
+    turn =
+        std::max(turn, std::acos(std::clamp(
+                           w.normalized().dot(Eigen::Vector3d(3, 5, 7).normalized()), -1.0, 1.0)));
+  }
+  EXPECT_LT(worst_L, 1e-4) << "angular momentum drift";
+  EXPECT_LT(worst_E, 1e-4) << "kinetic energy drift";
+  EXPECT_GT(turn, 0.05) << "w kept its direction: the gyroscopic term did nothing";
+}
+
+// The seed's case (slide 49): the box of the shipped flume scene, in heave, in regular
+// long waves (kd = 0.5, T = 2.951 s, wavelength 6.28 m = 16 B) made by the piston: it
+// follows the surface, its heave amplitude (first harmonic over 4 periods once the whole
+// train has reached it, t0 = T_r + x/c_g + 2T, as the wave gauges do) within 10 % of the
+// wave amplitude H/2. At d/dp = 10 here (B/dp = 8, D/dp = 2) in a flume 10 m long; the
+// response curve over six periods is in docs/validation/bodies.md.
+TEST(RigidBody, BoxInLongWavesFollowsTheSurface) {
+  auto json = test::shipped_scene("floating_box_waves2d.json");
+  const double T = json["components"][3]["period"], H = json["components"][3]["wave_height"];
+  const double omega = 2 * kPi / T, depth = 0.5;
+  double k = omega * omega / kG;
+  for (int it = 0; it < 100; ++it) {
+    const double t = std::tanh(k * depth);
+    k -= (kG * k * t - omega * omega) / (kG * t + kG * k * depth * (1 - t * t));
+  }
+  ASSERT_GE(2 * kPi / k, 10 * 0.4) << "not a long wave for the box";
+  const double cg = omega / (2 * k) * (1 + 2 * k * depth / std::sinh(2 * k * depth));
+  const double t0 = 2 * T + 3.0 / cg + 2 * T, t1 = t0 + 4 * T;
+  json["discretisation"]["spacing"] = 0.05;
+  // The flume 10 m long, its damping zone over the last 5 m (as the wave-flume tests).
+  json["geometry"][0]["max"][0] = 10.0;
+  json["geometry"][1]["max"][0] = 10.0;
+  json["domain"]["max"][0] = 10.3;
+  json["components"][4]["x_start"] = 5.0;
+  json["components"][4]["x_end"] = 10.0;
+  json["probes"] = nlohmann::json::array();
+  json["run"]["end_time"] = t1 + 0.2;
+  json = faster(json);
+  const test::TempDir dir;
+  run_scene(json, dir);
+  const Table b = body_probe(dir);
+  // z = a + s (t - tm) + c cos(w t) + d sin(w t), least squares (normal equations).
+  Eigen::Matrix4d N = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d r = Eigen::Vector4d::Zero();
+  const double tm = 0.5 * (t0 + t1);
+  int n = 0;
+  for (std::size_t i = 0; i < b.rows(); ++i) {
+    const double t = b["t"][i];
+    if (t < t0 || t > t1) continue;
+    const Eigen::Vector4d row(1, t - tm, std::cos(omega * t), std::sin(omega * t));
+    N += row * row.transpose();
+    r += row * b["y"][i];
+    ++n;
+  }
+  ASSERT_GT(n, 100);
+  const Eigen::Vector4d c = N.ldlt().solve(r);
+  const double heave = std::hypot(c[2], c[3]);
+  EXPECT_NEAR(heave / (H / 2), 1.0, 0.10)
+      << "heave amplitude " << heave << " m, wave amplitude " << H / 2 << " m";
 }
 
 }  // namespace

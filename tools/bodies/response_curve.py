@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""The heave response curve of the floating box in the wave flume (issue 15; seed slide
-49): configs/floating_box_waves2d.json run at several wave periods, from long waves
+"""The heave response curve of the floating box in the wave flume (issue 15; slide 49 of
+the seed): configs/floating_box_waves2d.json run at several wave periods, from long waves
 (wavelength >= 10 B, where the box must follow the surface) to short ones. For each run
 the first harmonic of the box's heave z(t) is fitted over 4 wave periods after the whole
 wave train has reached the box, t0 = T_r + x_box/c_g + 2 T (as the wave gauges of
@@ -35,7 +35,7 @@ def wave_number(omega):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--spacing", type=float, default=0.025)
+    ap.add_argument("--spacing", type=float, default=0.05)
     ap.add_argument("--out", default="/tmp/flumen_response")
     ap.add_argument("--periods", default="2.9510,2.0,1.6254,1.2,1.0216,0.8")
     ap.add_argument("--binary", default=os.path.join(ROOT, "build/bin/flumen"))
