@@ -27,6 +27,11 @@ Vec<D> drop(const Eigen::Vector3d& v) {
   return v.template head<D>();
 }
 
+std::string to_text(const Eigen::Vector3d& v) {
+  return "(" + std::to_string(v.x()) + ", " + std::to_string(v.y()) + ", " + std::to_string(v.z()) +
+         ")";
+}
+
 Freedom freedom_of(const std::string& s) {
   return s == "heave" ? Freedom::heave : s == "planar" ? Freedom::planar : Freedom::free;
 }
@@ -351,6 +356,12 @@ class RigidBody final : public Component<D> {
         Tc += rk.cross(fc);
       }
     }
+    if (!(F.allFinite() && T.allFinite() && Fc.allFinite() && state_.centre.allFinite() &&
+          state_.velocity.allFinite() && state_.angular_velocity.allFinite()))
+      throw SimulationError("body '" + object_ +
+                            "': non-finite load or state at t = " + std::to_string(c.time) +
+                            " s (fluid force " + to_text(F) + ", contact " + to_text(Fc) +
+                            ", centre " + to_text(state_.centre) + ")");
     fluid_force_ = F, fluid_torque_ = T, contact_force_ = Fc;
     acceleration_ = held_ ? bodies::BodyAccelerations{}
                           : bodies::newton_euler(body_, state_, F + Fc + body_.mass * gravity_,

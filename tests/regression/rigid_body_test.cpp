@@ -415,5 +415,42 @@ TEST(RigidBody, BoxInLongWavesFollowsTheSurface) {
       << "heave amplitude " << heave << " m, wave amplitude " << H / 2 << " m";
 }
 
+// Contact with another body (issue 15, point 2): two dense boxes of the sinking scene,
+// the upper released 0.1 m above the lower, both free: the lower lands on the bed, the
+// upper on the lower, and from 2 s on the upper's bottom face stays on the lower's top
+// face within 0.1 dp, neither sunk into the other.
+TEST(RigidBody, BoxStackedOnAnotherBodyRestsOnIt) {
+  auto json = faster(test::shipped_scene("sinking_box2d.json"));
+  json["discretisation"]["spacing"] = 0.02;
+  json["geometry"][2]["min"] = {0.4, 0.1};
+  json["geometry"][2]["max"] = {0.6, 0.2};
+  json["geometry"].push_back({{"type", "wall_block"},
+                              {"name", "upper"},
+                              {"min", {0.42, 0.3}},
+                              {"max", {0.58, 0.4}},
+                              {"displaces_fluid", true}});
+  json["components"][2]["name"] = "lower";
+  json["components"].push_back({{"type", "body.rigid"},
+                                {"name", "upper"},
+                                {"object", "upper"},
+                                {"density", 2000},
+                                {"dof", "planar"}});
+  const test::TempDir dir;
+  run_scene(json, dir);
+  const Table lower = body_probe(dir, "box"), upper = body_probe(dir, "upper");
+  const double dp = 0.02, H = 0.1;
+  ASSERT_EQ(lower.rows(), upper.rows());
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::size_t i = 0; i < lower.rows(); ++i) {
+    if (lower["t"][i] < 2.0) continue;
+    const double gap = (upper["y"][i] - H / 2) - (lower["y"][i] + H / 2);
+    lo = std::min(lo, gap), hi = std::max(hi, gap);
+  }
+  ASSERT_TRUE(std::isfinite(lo));
+  EXPECT_GT(lo, -0.1 * dp) << "the upper box sank into the lower one";
+  EXPECT_LT(hi, 0.1 * dp) << "the upper box does not rest on the lower one";
+  EXPECT_NEAR(mean(lower, "y", 2.0, 3.0), H / 2, 0.1 * dp) << "the lower box is not on the bed";
+}
+
 }  // namespace
 }  // namespace flumen

@@ -359,3 +359,22 @@ TEST(CliErrors, WaveFlumeInputIsCheckedAtItsPlace) {
 
 }  // namespace
 }  // namespace flumen
+namespace flumen {
+namespace {
+
+// Rigid bodies (issue 15): what the coupling cannot do is refused with its place.
+TEST(CliErrors, RigidBodyWithoutItsPrerequisitesIsRefused) {
+  const std::string scene = std::string(FLUMEN_SOURCE_DIR) + "/configs/floating_box2d.json";
+  expect_error(run_flumen("plan " + scene + " --set components.1.type=boundary.ghost"),
+               scene + ":/components/2/object: body.rigid takes the fluid force from the pair "
+                       "terms between the fluid and the body's wall particles");
+  expect_error(run_flumen("plan " + scene + " --set components.2.mass=5"),
+               scene + ":/components/2/mass: give the body's density or its mass, not both");
+  expect_error(run_flumen("plan " + scene + " --set components.2.object=water"),
+               scene + ":/components/2/object: 'water' holds fluid particles");
+  expect_error(run_flumen("plan " + scene + " --set geometry.2.displaces_fluid=false"),
+               "overlaps wall 'box' (/geometry/2)");
+}
+
+}  // namespace
+}  // namespace flumen
