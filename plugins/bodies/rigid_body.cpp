@@ -1,7 +1,6 @@
 // A floating or sinking rigid body: a wall object moved by the fluid force on its wall
 // particles, gravity and contact (docs/physics/coupling.md 7).
 #include <cmath>
-#include <numbers>
 #include <string>
 #include <vector>
 
