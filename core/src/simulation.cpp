@@ -343,21 +343,42 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
   // The boundary components first: they declare how the walls act, which the fluid,
   // viscosity and correction components ask in their setup(). Stages are then planned in
   // the scene's order of components (their rank), whatever the order of setup.
-  // Then the rigid bodies: they ask the force stages for the fluid force on their walls.
+  // Before them the rigid bodies: they ask the wall method and the force stages for the
+  // fluid force on their walls.
   auto early = [](const std::string& kind) { return kind == "boundary" || kind == "rigid_body"; };
-  for (std::size_t k = 0; k < others.size(); ++k)
-    if (others[k].entry->info.kind == "boundary") make(others[k], static_cast<int>(k));
   for (std::size_t k = 0; k < others.size(); ++k)
     if (others[k].entry->info.kind == "rigid_body") make(others[k], static_cast<int>(k));
   force_stages_set_up_ = true;
   for (std::size_t k = 0; k < others.size(); ++k)
+    if (others[k].entry->info.kind == "boundary") make(others[k], static_cast<int>(k));
+  for (std::size_t k = 0; k < others.size(); ++k)
     if (!early(others[k].entry->info.kind)) make(others[k], static_cast<int>(k));
-  if (fluid_force_.active && fluid_force_.writers.empty())
-    throw InputError(scene_error(file, "/components",
-                                 fluid_force_owner_ +
-                                     " needs the fluid force on its wall particles, and no "
-                                     "component of the scene writes it: use fluid.wcsph with "
-                                     "particle walls (boundary.dummy or boundary.dynamic)"));
+  if (fluid_force_.active) {
+    if (!walls_.particles_in_sums && !walls_.writes_fluid_force)
+      throw InputError(scene_error(
+          file, "/components",
+          fluid_force_owner_ + " needs the fluid force on its wall particles, which " +
+              walls_owner_ +
+              " does not give (it keeps wall particles out of the sums and sums its own wall "
+              "terms): rigid bodies work with boundary.dummy, boundary.dynamic and "
+              "boundary.repulsive"));
+    if (fluid_force_.writers.empty())
+      throw InputError(scene_error(file, "/components",
+                                   fluid_force_owner_ +
+                                       " needs the fluid force on its wall particles, and no "
+                                       "component of the scene writes it: use fluid.wcsph"));
+    // Zeroed at the start of the rates phase; the force stages add their shares.
+    auto st = new_stage({.name = "reset_fluid_force", .phase = Phase::rates}, "core", "", -2);
+    const auto kind = st.reads(field::kind);
+    const auto load = st.writes(fluid_force_.field, kWall);
+    st.run([kind, load](StepContext<D>& c) {
+      const auto k = c[kind];
+      const auto f = c[load];
+      for_each_particle(c.size(), [&](std::size_t i) {
+        if (k[i] != kFluid) f[i].setZero();
+      });
+    });
+  }
   add_object_placement();
   const bool fluid_only = wall_state_claimed_;
   {

@@ -73,11 +73,8 @@ class RigidBody final : public Component<D> {
     if (!(density_ > 0) && !(mass_ > 0))
       throw InputError("/density: give the body's density (kg/m^3) or its mass (kg; kg/m in 2D)");
     group_ = s.object_index(object_);
-    if (!s.walls().particles_in_sums)
-      throw InputError(
-          "/object: body.rigid takes the fluid force from the pair terms between the fluid "
-          "and the body's wall particles; the scene's wall method keeps wall particles out "
-          "of the sums (use boundary.dummy or boundary.dynamic)");
+    // The wall method is set up after the bodies: the core checks that it gives the
+    // fluid force on wall particles.
     const double dp = s.constants().spacing;
     mass_properties(s, dp);
     force_ = s.request_fluid_force();

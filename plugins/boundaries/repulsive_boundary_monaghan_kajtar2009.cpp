@@ -35,7 +35,11 @@ class RepulsiveBoundaryMonaghanKajtar2009 final : public Component<D> {
   void setup(SetupContext<D>& s) override {
     boundaries::add_wall_rest_state(s);
     // The wall particles are not SPH neighbours of the fluid; the force is the wall.
-    s.declare_walls({.particles_in_sums = false, .viscous_wall_particles = no_slip_});
+    // With rigid bodies it also gives the reaction of its force on each wall particle.
+    loads_ = s.fluid_force().active;
+    s.declare_walls({.particles_in_sums = false,
+                     .viscous_wall_particles = no_slip_,
+                     .writes_fluid_force = loads_});
     const auto& c = s.constants();
     h_ = c.smoothing_length;
     dp_ = c.spacing;
@@ -52,6 +56,10 @@ class RepulsiveBoundaryMonaghanKajtar2009 final : public Component<D> {
     auto st = s.add_stage({.name = "repulsive_wall_force", .phase = Phase::rates});
     declare_reads(st, kos_);
     a_ = st.accumulates(field::acceleration, kFluid);
+    if (loads_) {
+      load_ = st.accumulates(s.fluid_force().field, kWall);
+      s.add_fluid_force_writer();
+    }
     st.run([this](StepContext<D>& c) { run(c); });
     if (force_interval_ > 0) {
       const auto columns = boundaries::force_columns(s.wall_surfaces(), force_groups_);
@@ -149,6 +157,21 @@ class RepulsiveBoundaryMonaghanKajtar2009 final : public Component<D> {
       }
       a[i] += sum;
     });
+    if (!loads_) return;
+    // The reaction on each wall particle k: -sum_f m_f a_fk over its fluid neighbours (a
+    // wall row holds only fluid particles; x_fk = -x_kf).
+    const auto load = c[load_];
+    for_each_particle(c.size(), [&](std::size_t k) {
+      if (kind[k] != kWall) return;
+      Vec<D> sum = Vec<D>::Zero();
+      const Vec<D> nk = normal(normals, group, k);
+      for (std::size_t q = nl.begin(k); q < nl.end(k); ++q) {
+        const std::uint32_t f = nl.j[q];
+        if (kind[f] != kFluid) continue;
+        sum -= m[f] * pair_acceleration(m[f], m[k], Vec<D>(-nl.displacement(x, k, q)), nk);
+      }
+      load[k] += sum;
+    });
   }
   // Force of the fluid on each wall object: the reactions -m_i a_ik, applied at the
   // wall particles k; torque about the object's centroid.
@@ -174,6 +197,8 @@ class RepulsiveBoundaryMonaghanKajtar2009 final : public Component<D> {
     }
     c.write_probe(probe_, loads.row(force_groups_));
   }
+  bool loads_ = false;  // rigid bodies ask for the fluid force on the wall particles
+  Writing<VectorField> load_;
   double k_, d_;
   bool kos_;
   double force_interval_;

@@ -65,13 +65,11 @@ class WeaklyCompressibleFluid final : public Component<D> {
     }
     // Rigid bodies: the force on every wall particle, the reaction of the pair terms
     // (docs/physics/coupling.md 7.1); a wall row holds only fluid neighbours.
+    // With a wall method that keeps wall particles out of the sums only the viscous
+    // terms (when they act with wall particles) enter the rows.
     if (const auto& request = s.fluid_force(); request.active) {
-      if (exclude_walls_)
-        throw InputError(
-            "the rigid bodies take their fluid force from the wall particles' "
-            "pair terms, which this wall method keeps out of the sums");
       loads_ = true;
-      load_ = st.writes(request.field, kWall);
+      load_ = st.accumulates(request.field, kWall);
       s.add_fluid_force_writer();
     }
     const bool diffusion = delta_ > 0;
@@ -185,7 +183,7 @@ class WeaklyCompressibleFluid final : public Component<D> {
         const double mj = m[j];
         const double ux = (ui - u[j]).dot(xij);
         double coef = 0;  // of m_j F_ij x_ij in the acceleration
-        if (exclude_walls && wall) {
+        if (exclude_walls && (wall || wall_row)) {
         } else if constexpr (Riemann) {
           // The linearised acoustic Riemann problem along x_ij with the dissipation limiter
           // of Zhang, Hu & Adams (2017, J. Comput. Phys. 335:605, eqs. 18-20, 25):
@@ -235,7 +233,7 @@ class WeaklyCompressibleFluid final : public Component<D> {
       }
       if constexpr (WallRows)
         if (wall_row) {  // m_k a_k = -m_k sum_f m_f (...) F_kf x_kf
-          for (int d = 0; d < D; ++d) load[i][d] = -m[i] * force[d];
+          for (int d = 0; d < D; ++d) load[i][d] -= m[i] * force[d];
           return;
         }
       if constexpr (want_force) {

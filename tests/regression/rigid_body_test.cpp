@@ -211,41 +211,49 @@ TEST(RigidBody, SinkingBoxComesToRestOnTheBedWithoutPenetrating) {
 
 // Momentum exchange (docs/physics/coupling.md 7.4): a body of the water's density moving through
 // water at rest, in a domain periodic in x and y without gravity, so that no external force acts:
-// the fluid's momentum plus M V stays what it was, to the probes' 10 digits.
+// the fluid's momentum plus M V stays what it was, to the probes' 10 digits; with dummy
+// walls (the pair terms of fluid.wcsph) and with repulsive walls (their own wall force).
 TEST(RigidBody, FluidAndBodyMomentumIsConserved) {
-  nlohmann::json json = test::shipped_scene("floating_box2d.json");
-  json["fluid"]["gravity"] = {0, 0};
-  json["fluid"]["expected_speed"] = 0.5;
-  json["domain"] = {{"min", {0, 0}}, {"max", {1.0, 1.0}}, {"periodic", "xy"}};
-  json["geometry"] = {{{"type", "fluid_box"},
-                       {"name", "water"},
-                       {"min", {0, 0}},
-                       {"max", {1.0, 1.0}},
-                       {"hydrostatic", false}},
-                      {{"type", "wall_block"},
-                       {"name", "box"},
-                       {"min", {0.4, 0.4}},
-                       {"max", {0.6, 0.6}},
-                       {"displaces_fluid", true}}};
-  json["components"][2] = {{"type", "body.rigid"},   {"object", "box"},         {"density", 1000},
-                           {"velocity", {0.2, 0.1}}, {"angular_velocity", 1.0}, {"interval", 0.0}};
-  json["probes"] = {{{"type", "probe.conservation"}, {"name", "conservation"}, {"interval", 0.0}}};
-  json["run"]["end_time"] = 0.5;
-  const test::TempDir dir;
-  run_scene(json, dir);
-  const Table b = body_probe(dir);
-  const Table f = read_table(dir.file("out/probes/conservation.csv"));
-  ASSERT_EQ(b.rows(), f.rows());
-  const double M = 1000 * 0.2 * 0.2;
-  const double px0 = f["px"][0] + M * b["vx"][0], py0 = f["py"][0] + M * b["vy"][0];
-  double worst = 0, exchanged = 0;
-  for (std::size_t i = 0; i < b.rows(); ++i) {
-    worst = std::max({worst, std::abs(f["px"][i] + M * b["vx"][i] - px0),
-                      std::abs(f["py"][i] + M * b["vy"][i] - py0)});
-    exchanged = std::max(exchanged, std::abs(M * (b["vx"][i] - b["vx"][0])));
+  for (const char* walls : {"boundary.dummy", "boundary.repulsive"}) {
+    SCOPED_TRACE(walls);
+    nlohmann::json json = test::shipped_scene("floating_box2d.json");
+    json["components"][1] = {{"type", walls}};
+    if (std::string(walls) == "boundary.repulsive") json["components"][1]["strength"] = 0.5;
+    json["fluid"]["gravity"] = {0, 0};
+    json["fluid"]["expected_speed"] = 0.5;
+    json["domain"] = {{"min", {0, 0}}, {"max", {1.0, 1.0}}, {"periodic", "xy"}};
+    json["geometry"] = {{{"type", "fluid_box"},
+                         {"name", "water"},
+                         {"min", {0, 0}},
+                         {"max", {1.0, 1.0}},
+                         {"hydrostatic", false}},
+                        {{"type", "wall_block"},
+                         {"name", "box"},
+                         {"min", {0.4, 0.4}},
+                         {"max", {0.6, 0.6}},
+                         {"displaces_fluid", true}}};
+    json["components"][2] = {{"type", "body.rigid"},    {"object", "box"},
+                             {"density", 1000},         {"velocity", {0.2, 0.1}},
+                             {"angular_velocity", 1.0}, {"interval", 0.0}};
+    json["probes"] = {
+        {{"type", "probe.conservation"}, {"name", "conservation"}, {"interval", 0.0}}};
+    json["run"]["end_time"] = 0.5;
+    const test::TempDir dir;
+    run_scene(json, dir);
+    const Table b = body_probe(dir);
+    const Table f = read_table(dir.file("out/probes/conservation.csv"));
+    ASSERT_EQ(b.rows(), f.rows());
+    const double M = 1000 * 0.2 * 0.2;
+    const double px0 = f["px"][0] + M * b["vx"][0], py0 = f["py"][0] + M * b["vy"][0];
+    double worst = 0, exchanged = 0;
+    for (std::size_t i = 0; i < b.rows(); ++i) {
+      worst = std::max({worst, std::abs(f["px"][i] + M * b["vx"][i] - px0),
+                        std::abs(f["py"][i] + M * b["vy"][i] - py0)});
+      exchanged = std::max(exchanged, std::abs(M * (b["vx"][i] - b["vx"][0])));
+    }
+    EXPECT_GT(exchanged, 0.1 * M * 0.2) << "the fluid barely slowed the body: no exchange to test";
+    EXPECT_LT(worst, 1e-8 * M * 0.2) << "fluid + body momentum changed by " << worst << " kg m/s";
   }
-  EXPECT_GT(exchanged, 0.1 * M * 0.2) << "the fluid barely slowed the body: no exchange to test";
-  EXPECT_LT(worst, 1e-8 * M * 0.2) << "fluid + body momentum changed by " << worst << " kg m/s";
 }
 
 // 3D, six degrees of freedom (docs/physics/coupling.md 7.4): the shipped cube (a = 0.24 m, density

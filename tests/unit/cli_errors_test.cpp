@@ -366,8 +366,9 @@ namespace {
 TEST(CliErrors, RigidBodyWithoutItsPrerequisitesIsRefused) {
   const std::string scene = std::string(FLUMEN_SOURCE_DIR) + "/configs/floating_box2d.json";
   expect_error(run_flumen("plan " + scene + " --set components.1.type=boundary.ghost"),
-               scene + ":/components/2/object: body.rigid takes the fluid force from the pair "
-                       "terms between the fluid and the body's wall particles");
+               scene +
+                   ":/components: body.rigid needs the fluid force on its wall particles, "
+                   "which boundary.ghost does not give");
   expect_error(run_flumen("plan " + scene + " --set components.2.mass=5"),
                scene + ":/components/2/mass: give the body's density or its mass, not both");
   expect_error(run_flumen("plan " + scene + " --set components.2.object=water"),

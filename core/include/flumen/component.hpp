@@ -241,6 +241,10 @@ struct WallTreatment {
   // wall's velocity (no-slip); false: they skip wall particles (free-slip through the
   // particles; a surface method may add its own wall friction).
   bool viscous_wall_particles = true;
+  // A method that keeps wall particles out of the sums but writes the reaction of its own
+  // wall force on them into the fluid force field (FluidForceRequest) when a rigid body
+  // asks: rigid bodies then work with it (repulsive walls do).
+  bool writes_fluid_force = false;
 };
 
 // Degrees of freedom besides the particles that the integrator advances with the same
@@ -257,8 +261,9 @@ struct Integrand {
 // The force of the fluid on each wall particle, asked for by the rigid bodies: `field`
 // holds the sum over the wall particle's fluid neighbours of the exact reaction of the
 // pair terms those fluid particles feel from it (N, N per metre of span in 2D; gravity
-// not included; docs/physics/coupling.md 7.1). The force stages that write it name
-// themselves in `writers`. Without a request (`active` false) nothing is computed.
+// not included; docs/physics/coupling.md 7.1). The core sets it to zero at the start of
+// the rates phase; each force stage adds its share (accumulates(field, kWall)) and names
+// itself in `writers`. Without a request (`active` false) nothing is computed.
 struct FluidForceRequest {
   bool active = false;
   VectorField field{};
@@ -358,12 +363,11 @@ class SetupContext {
   // Degrees of freedom that the integrator advances with the fluid (a rigid body's).
   virtual void add_integrand(Integrand integrand) = 0;
   // Asks the force stages for the fluid force on every wall particle (FluidForceRequest)
-  // and returns its field. Components of kind "rigid_body" are set up after the boundary
-  // and before all others, so that the force stages see the request; a later request is
-  // refused.
+  // and returns its field. Components of kind "rigid_body" are set up first, so that
+  // the boundary and the force stages see the request; a later request is refused.
   virtual VectorField request_fluid_force() = 0;
   // For a force stage: what is asked for (`active` false: nothing). A stage that
-  // writes it calls add_fluid_force_writer() and declares writes(request.field, kWall);
+  // adds to it calls add_fluid_force_writer() and declares accumulates(request.field, kWall);
   // a stage that adds fluid-wall pair forces but cannot write their reaction refuses a
   // scene with an active request.
   virtual const FluidForceRequest& fluid_force() const = 0;
