@@ -277,12 +277,11 @@ class RigidBody final : public Component<D> {
     }
     body_.inertia = I;
     // The particle counts on the smallest and largest faces of the bounding box.
-    double cells_max = 1;
-    for (int k = 0; k < D; ++k)
-      cells_max = std::max(cells_max, std::round((hi[k] - lo[k]) / dp) + 1);
-    double cells_min = 1e300;
-    for (int k = 0; k < D; ++k)
-      cells_min = std::min(cells_min, std::round((hi[k] - lo[k]) / dp) + 1);
+    double cells_max = 1, cells_min = 1e300;
+    for (int k = 0; k < D; ++k) {
+      const double cells = std::round((hi[k] - lo[k]) / dp) + 1;
+      cells_max = std::max(cells_max, cells), cells_min = std::min(cells_min, cells);
+    }
     face_min_ = std::max(1.0, n / cells_max);
     face_max_ = std::max(1.0, n / cells_min);
   }
