@@ -6,6 +6,7 @@
 #include <tbb/parallel_reduce.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -151,17 +152,24 @@ class SimulationImpl<D>::Setup final : public SetupContext<D> {
       throw InputError(name_ + " adds an integrand without save, restore, drift and kick");
     sim_.integrands_.push_back(std::move(integrand));
   }
-  VectorField request_fluid_force() override {
+  VectorField request_fluid_force(std::uint32_t object) override {
     auto& r = sim_.fluid_force_;
+    if (sim_.force_stages_set_up_)
+      throw InputError(name_ +
+                       " asks for the fluid force on the wall particles after the "
+                       "force stages were set up; only a rigid_body component may");
     if (!r.active) {
-      if (sim_.force_stages_set_up_)
-        throw InputError(name_ +
-                         " asks for the fluid force on the wall particles after the "
-                         "force stages were set up; only a rigid_body component may");
       r.field = sim_.particles_.add_vector("fluid_force", "core");
       r.active = true;
+      sim_.object_loads_.assign(sim_.objects_.size(), ObjectLoad{});
+      r.object_loads = &sim_.object_loads_;
       sim_.fluid_force_owner_ = name_;
     }
+    if (object >= sim_.object_loads_.size())
+      throw InputError(name_ + " asks for the fluid force on object " + std::to_string(object) +
+                       ", which the scene does not have");
+    if (std::find(r.objects.begin(), r.objects.end(), object) == r.objects.end())
+      r.objects.push_back(object);
     return r.field;
   }
   const FluidForceRequest& fluid_force() const override { return sim_.fluid_force_; }
@@ -360,8 +368,7 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
           fluid_force_owner_ + " needs the fluid force on its wall particles, which " +
               walls_owner_ +
               " does not give (it keeps wall particles out of the sums and sums its own wall "
-              "terms): rigid bodies work with boundary.dummy, boundary.dynamic and "
-              "boundary.repulsive"));
+              "terms without their reaction)"));
     if (fluid_force_.writers.empty())
       throw InputError(scene_error(file, "/components",
                                    fluid_force_owner_ +
@@ -371,12 +378,13 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
     auto st = new_stage({.name = "reset_fluid_force", .phase = Phase::rates}, "core", "", -2);
     const auto kind = st.reads(field::kind);
     const auto load = st.writes(fluid_force_.field, kWall);
-    st.run([kind, load](StepContext<D>& c) {
+    st.run([this, kind, load](StepContext<D>& c) {
       const auto k = c[kind];
       const auto f = c[load];
       for_each_particle(c.size(), [&](std::size_t i) {
         if (k[i] != kFluid) f[i].setZero();
       });
+      std::fill(object_loads_.begin(), object_loads_.end(), ObjectLoad{});
     });
   }
   add_object_placement();

@@ -128,6 +128,7 @@ class SimulationImpl final : public Simulation {
   std::string walls_owner_;
   std::vector<Integrand> integrands_;  // rigid bodies' degrees of freedom
   FluidForceRequest fluid_force_;
+  std::vector<ObjectLoad> object_loads_;  // fluid_force_.object_loads
   std::string fluid_force_owner_;  // the first component that asked for it
   bool force_stages_set_up_ = false;
   Vec<D> domain_lo_, domain_hi_;

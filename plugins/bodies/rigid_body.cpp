@@ -77,7 +77,8 @@ class RigidBody final : public Component<D> {
     // fluid force on wall particles.
     const double dp = s.constants().spacing;
     mass_properties(s, dp);
-    force_ = s.request_fluid_force();
+    force_ = s.request_fluid_force(group_);
+    object_loads_ = s.fluid_force().object_loads;
     const double g = std::sqrt(s.constants().template gravity_vector<D>().squaredNorm());
     gravity_ = lift(s.constants().template gravity_vector<D>());
     // Default stiffness: the body's weight carried by sqrt(n) particles of its smallest face
@@ -351,6 +352,12 @@ class RigidBody final : public Component<D> {
         Tc += rk.cross(fc);
       }
     }
+    // The resultant a surface wall method (ghost, semi-analytic) gives instead, its torque
+    // moved from the origin to X: T_X = T_0 - X x F.
+    const ObjectLoad& load = (*object_loads_)[group_];
+    const Eigen::Map<const Eigen::Vector3d> Fo(load.force), To(load.torque);
+    F += Fo;
+    T += To - X.cross(Fo);
     if (!(F.allFinite() && T.allFinite() && Fc.allFinite() && state_.centre.allFinite() &&
           state_.velocity.allFinite() && state_.angular_velocity.allFinite()))
       throw SimulationError("body '" + object_ +
@@ -401,6 +408,7 @@ class RigidBody final : public Component<D> {
                   contact_force_ = Eigen::Vector3d::Zero();
   bool held_ = false;
   VectorField force_{};
+  const std::vector<ObjectLoad>* object_loads_ = nullptr;
   Writing<ObjectEntry> pose_;
   Reading<VectorField> load_, x_, u_;
   Reading<KindColumn> kind_;

@@ -1,5 +1,6 @@
 // Ghost (mirror) particles at planar walls (Libersky et al. 1993; seed slide 44).
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "boundaries.hpp"
@@ -65,6 +66,7 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
     declare_reads(st);
     a_ = st.accumulates(field::acceleration, kFluid);
     drho_ = st.accumulates(field::density_rate);
+    reactions_.initialise(s, st);  // the load of the rigid bodies
     st.run([this](StepContext<D>& c) { run(c); });
     if (force_interval_ > 0) {
       const auto columns = boundaries::force_columns(s.wall_surfaces(), force_groups_);
@@ -213,8 +215,12 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
     const auto kind = c[kind_];
     s.r.clear(), s.x_ig.clear(), s.u_ig.clear(), s.mass.clear(), s.pressure.clear(),
         s.density.clear(), s.op.clear();
-    int masks[8];
+    int masks[8], single[8];
     const int n = reflections(x[i], masks);
+    for (int o = 0; o < n; ++o)
+      single[o] = std::popcount(static_cast<unsigned>(masks[o])) == 1
+                      ? std::countr_zero(static_cast<unsigned>(masks[o]))
+                      : -1;
     const double r2max = support_ * support_;
     for (int o = 0; o < n; ++o) {
       Vec<D> image = x[i], dummy_u = u[i];
@@ -225,6 +231,14 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
         Vec<D> xg = x[j], ug = u[j];
         double pg = p[j];
         if (!reflect(masks[o], xg, ug, pg, rho[j])) return;
+        // A single reflection only of particles over the wall's faces: past the end of a
+        // face (a convex corner, as of a body in the fluid) the plane's image would lie in
+        // the fluid, next to real particles.
+        if (single[o] >= 0) {
+          const Plane& pl = planes_[single[o]];
+          const double d = distance(pl, x[j]);
+          if (!foot_inside(pl, x[j], d, 1e-9 * dp_)) return;
+        }
         const Vec<D> xig = x[i] - xg;
         s.r.push_back(xig.norm());
         s.x_ig.push_back(xig);
@@ -262,6 +276,8 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
     const auto rho = c[rho_];
     const auto a = c[a_];
     const auto drho = c[drho_];
+    const auto m = c[m_];
+    reactions_.begin(c.size());
     for_each_particle(c.size(), [&](std::size_t i) {
       if (kind[i] != kFluid) return;
       static thread_local Scratch s;
@@ -269,12 +285,27 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
       Vec<D> acc = Vec<D>::Zero();
       double rate = 0;
       for (std::size_t k = 0; k < s.r.size(); ++k) {
-        acc += acceleration(p[i], rho[i], s, k);
+        const Vec<D> ak = acceleration(p[i], rho[i], s, k);
+        acc += ak;
         rate += s.mass[k] * s.f[k] * s.u_ig[k].dot(s.x_ig[k]);  // seed eq. 31
+        if (reactions_.active()) add_reaction(i, s.op[k], -m[i] * ak);
       }
       a[i] += acc;
       drho[i] += rate;
     });
+    reactions_.finish(c[x_]);
+  }
+
+  // The reaction -m_i a_ik of ghost k on the rigid bodies among its walls, split evenly
+  // between the walls of its reflection (a corner ghost), as in the force probe.
+  void add_reaction(std::size_t i, int mask, const Vec<D>& f) {
+    int walls = 0;
+    for (std::size_t q = 0; q < planes_.size(); ++q) walls += (mask >> q) & 1;
+    for (std::size_t q = 0; q < planes_.size(); ++q) {
+      if (!((mask >> q) & 1)) continue;
+      const int slot = reactions_.slot(planes_[q].group);
+      if (slot >= 0) reactions_.add(i, slot, f / walls);
+    }
   }
 
   void reflect_crossings(StepContext<D>& c) {
@@ -343,6 +374,7 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
   std::vector<std::string> names_;
   std::vector<std::uint32_t> force_groups_;
   boundaries::WallObjectMotion<D> motion_;
+  boundaries::BodyReactions<D> reactions_;
   int probe_ = -1, crossings_probe_ = -1;
   long reflected_ = 0;
   std::vector<boundaries::FaceHit> hits_;  // reflect_crossings' scratch (serial)

@@ -128,6 +128,12 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
       grad_in_ = st.reads(grad_gamma_);
       acc_ = st.accumulates(field::acceleration, kFluid);
       drho_ = st.accumulates(field::density_rate);
+      reactions_.initialise(s, st);  // the load of the rigid bodies
+      for (const auto& surface : s.wall_surfaces())
+        for (const std::uint32_t g : reactions_.objects())
+          if (surface.group == g)
+            for (const auto& e : surface.elements)
+              body_elements_.push_back({e, e, g, element_area(e), 0.0});
       st.run([this](StepContext<D>& c) { wall_terms(c); });
     }
     {
@@ -208,6 +214,23 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
           "to kernel.wendland_c2");
   }
 
+  // An element of a rigid body's surface: at t = 0, now, its object, area, wall pressure.
+  struct BodyElement {
+    WallElement<D> reference, now;
+    std::uint32_t group;
+    double area, pressure;
+  };
+  static double element_area(const WallElement<D>& e) {
+    if constexpr (D == 2) {
+      return (e.vertex[1] - e.vertex[0]).norm();
+    } else {
+      Vec<3> twice = Vec<3>::Zero();
+      for (int k = 0; k < e.vertex_count; ++k)
+        twice += e.vertex[k].cross(e.vertex[(k + 1) % e.vertex_count]);
+      return 0.5 * std::abs(twice.dot(e.normal));
+    }
+  }
+
   // Faces binned per object on a grid of cell = support, each face in every cell its
   // bounding box widened by the support overlaps; queried in the object's frame.
   struct FaceGrid {
@@ -276,12 +299,16 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
     double surface, positive, hydro, volume, delta;
   };
   bool integrals(std::size_t f, const Vec<D>& x, double p_over_rho, bool volume, Pair& out) const {
-    const auto& e = current_[f];
+    out.face = std::uint32_t(f);
+    return element_integrals(current_[f], group_[f], x, p_over_rho, volume, out);
+  }
+  // The same for element e of object `group` (all but out.face).
+  bool element_integrals(const WallElement<D>& e, std::uint32_t group, const Vec<D>& x,
+                         double p_over_rho, bool volume, Pair& out) const {
     const double delta = (x - e.vertex[0]).dot(e.normal);
     if (delta <= 0 || delta >= support_) return false;
     // The wall acceleration at the foot of x (uniform over the face for a translation).
-    const Vec<D> gs = g_ - motion_.acceleration_at(group_[f], x - delta * e.normal);
-    out.face = std::uint32_t(f);
+    const Vec<D> gs = g_ - motion_.acceleration_at(group, x - delta * e.normal);
     out.delta = delta;
     // Zero-pressure level: p_a + rho_a gs.(x' - x_a) >= 0  <=>  gs.x' >= gs.x_a - p_a/rho_a.
     const double bound = gs.dot(x) - p_over_rho;
@@ -445,6 +472,7 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
     const auto acc = c[acc_];
     const auto drho = c[drho_];
     const auto& nl = c.neighbours;
+    reactions_.begin(c.size());
     for_each_particle(c.size(), [&](std::size_t a) {
       if (kind[a] != kFluid || offset_[a] == offset_[a + 1]) return;
       Vec<D> sum_a = Vec<D>::Zero();
@@ -463,13 +491,19 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
         sum_d -= rho[a] * q.surface * uas.dot(n);
         // Artificial viscosity with the wall (eq. 33, x_as = delta_as n_s): normal motion.
         const double un = uas.dot(n);
+        Vec<D> viscous = Vec<D>::Zero();
         if (alpha_ > 0 && un < 0) {
           const double mu = h_ * un * q.delta / (q.delta * q.delta + 0.01 * h_ * h_);
-          sum_a += (-alpha_ * c0_ * mu * q.surface) * n;
+          viscous += (-alpha_ * c0_ * mu * q.surface) * n;
         }
         // No slip: -2 nu (u_a - u_s) / delta_as G_as (docs/physics/boundaries.md 5d.2, delta_as >=
         // dp/2), nu = alpha h c0 / (2 (d + 2)) (Monaghan 2005, Rep. Prog. Phys. 68:1703).
-        if (no_slip_) sum_a -= (2 * nu_ * q.surface / std::max(q.delta, 0.5 * dp_)) * uas;
+        if (no_slip_) viscous -= (2 * nu_ * q.surface / std::max(q.delta, 0.5 * dp_)) * uas;
+        sum_a += viscous;
+        // A rigid body's load, viscous part: the reaction of these terms without the
+        // 1/gamma_a, on the line through x_a (the pressure part: body_pressure_loads).
+        if (const int slot = reactions_.slot(group_[q.face]); slot >= 0)
+          reactions_.add(a, slot, -m[a] * viscous);
       }
       if (consistent_) {
         // 2 (p_a/rho_a^2) P sum_b m_b grad W_ab: along the wall normals the particle sum
@@ -489,7 +523,10 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
         const Vec<D>& grad = grad_gamma[a];
         for (int k = 0; k < D; ++k) {
           if (eig.eigenvalues()[k] <= 1e-3 * top) continue;
-          const Vec<D> v = eig.eigenvectors().col(k);
+          // The eigenvector's sign is arbitrary: take it along grad gamma, so that the
+          // replacement does not depend on it (it did: the two side walls of a tank differed).
+          Vec<D> v = eig.eigenvectors().col(k);
+          if (v.dot(grad) < 0) v = -v;
           const double analytic = v.dot(grad), lattice = v.dot(discrete) / rho[a];
           const double used =
               analytic > 0 ? std::clamp(lattice, 0.5 * analytic, 1.5 * analytic) : analytic;
@@ -499,6 +536,45 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
       acc[a] += sum_a;
       drho[a] += sum_d;
     });
+    reactions_.finish(x);
+    if (reactions_.active()) body_pressure_loads(c);
+  }
+
+  // The pressure force on the rigid bodies, F = -sum_e p_e A_e n_e over their elements
+  // (about dp; docs/physics/coupling.md 7.1) with the Shepard wall pressure of GPUSPH
+  // (docs/physics/boundaries.md 5d.2), each fluid particle's Neumann extension averaged over
+  // the element:
+  //   p_e = sum_a V_a int_e p_ae W dS / max(sum_a V_a int_e W dS, 0.05 A_e),
+  //   p_ae = max(p_a + rho_a (g - a_e).(x' - x_a), 0),
+  // applied at the element's centroid. The sums of the wall terms themselves weigh a face
+  // by the fluid's kernel mass gamma_w, 1/2 on a flat wall but 3/4 at a body's convex
+  // corner: unnormalised they overstate the buoyancy of a floating box by 9 % (measured).
+  void body_pressure_loads(const StepContext<D>& c) {
+    const auto x = c[x_];
+    const auto p = c[p_];
+    const auto rho = c[rho_];
+    const auto m = c[m_];
+    const auto kind = c[kind_];
+    for_each_particle(body_elements_.size(), [&](std::size_t k) {
+      BodyElement& b = body_elements_[k];
+      b.now = b.reference;
+      for (int v = 0; v < b.now.vertex_count; ++v)
+        b.now.vertex[v] = motion_.to_world(b.group, b.reference.vertex[v]);
+      b.now.normal = motion_.rotate(b.group, b.reference.normal);
+      double pressure = 0, weight = 0;
+      Pair q{};
+      c.cells.for_each_candidate(b.now.centroid(), [&](std::uint32_t a) {
+        if (kind[a] != kFluid) return;
+        if (!element_integrals(b.now, b.group, x[a], p[a] / rho[a], false, q)) return;
+        pressure += m[a] * (q.hydro + p[a] / rho[a] * q.positive);
+        weight += m[a] / rho[a] * q.surface;
+      });
+      b.pressure = pressure / std::max(weight, 0.05 * b.area);
+    });
+    for (const BodyElement& b : body_elements_)
+      if (b.pressure > 0)
+        reactions_.add_resultant(b.group, Vec<D>(-b.pressure * b.area * b.now.normal),
+                                 b.now.centroid());
   }
 
   // True when the foot of x on face f lies inside the face.
@@ -596,6 +672,8 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
   std::vector<std::string> names_;
   std::vector<std::uint32_t> force_groups_;
   boundaries::WallObjectMotion<D> motion_;
+  boundaries::BodyReactions<D> reactions_;
+  std::vector<BodyElement> body_elements_;
   std::vector<std::uint32_t> offset_;  // pairs of the last evaluation, by fluid particle
   std::vector<Pair> pairs_;
   ScalarField gamma_, gamma_flux_;

@@ -57,7 +57,8 @@ WallFaceIndex<D> setup_surface_walls(SetupContext<D>& s, const std::string& meth
                      " does not support periodic domains yet (/domain/periodic); "
                      "use boundary.dummy or boundary.dynamic");
   add_wall_rest_state(s);
-  s.declare_walls({.particles_in_sums = false, .viscous_wall_particles = false});
+  s.declare_walls(
+      {.particles_in_sums = false, .viscous_wall_particles = false, .writes_fluid_force = true});
   WallFaceIndex<D> index;
   for (const auto& surface : s.wall_surfaces()) {
     if (index.names.size() <= surface.group) index.names.resize(surface.group + 1);
@@ -71,6 +72,65 @@ WallFaceIndex<D> setup_surface_walls(SetupContext<D>& s, const std::string& meth
     throw InputError("no wall object in /geometry: " + method + " " + what_it_does);
   return index;
 }
+
+// The reaction of a surface wall method's force on the objects the rigid bodies ask for
+// (FluidForceRequest::object_loads): per fluid particle i and asked object, the force r_i
+// that i exerts on the object, on the line through x_i (torque x_i x r_i, so that fluid
+// and body exchange angular momentum exactly). Stored per particle in the parallel loop,
+// summed in particle order after it: the same bits for any thread count.
+template <int D>
+class BodyReactions {
+ public:
+  // Inactive (every call a no-op) when no body asks; else `stage`, the one that adds,
+  // is declared a writer of the request.
+  void initialise(SetupContext<D>& s, StageBuilder<D>& stage) {
+    const auto& request = s.fluid_force();
+    if (!request.active) return;
+    stage.accumulates(request.field, kWall);  // after the core's reset of the loads
+    s.add_fluid_force_writer();
+    loads_ = request.object_loads;
+    slot_.assign(loads_->size(), -1);
+    for (const std::uint32_t g : request.objects) {
+      slot_[g] = static_cast<int>(objects_.size());
+      objects_.push_back(g);
+    }
+  }
+  bool active() const { return loads_ != nullptr; }
+  // The objects asked for (groups).
+  const std::vector<std::uint32_t>& objects() const { return objects_; }
+  // Adds force f applied at point x to object g directly (serial code only).
+  void add_resultant(std::uint32_t g, const Vec<D>& f, const Vec<D>& x) {
+    ObjectLoad& load = (*loads_)[g];
+    Eigen::Vector3d r = Eigen::Vector3d::Zero(), f3 = Eigen::Vector3d::Zero();
+    for (int k = 0; k < D; ++k) r[k] = x[k], f3[k] = f[k];
+    Eigen::Map<Eigen::Vector3d>(load.force) += f3;
+    Eigen::Map<Eigen::Vector3d>(load.torque) += r.cross(f3);
+  }
+  // Before the parallel loop over n particles.
+  void begin(std::size_t n) {
+    if (!active()) return;
+    n_ = n;
+    r_.assign(n * objects_.size(), Vec<D>::Zero());
+  }
+  // The slot of object g, or -1 when no body is object g.
+  int slot(std::uint32_t g) const { return active() ? slot_[g] : -1; }
+  void add(std::size_t i, int slot, const Vec<D>& f) { r_[slot * n_ + i] += f; }
+  // After the loop: the resultants, added to the request's object loads.
+  template <class Positions>
+  void finish(const Positions& x) {
+    if (!active()) return;
+    for (std::size_t b = 0; b < objects_.size(); ++b)
+      for (std::size_t i = 0; i < n_; ++i)
+        if (const Vec<D>& f = r_[b * n_ + i]; !f.isZero(0)) add_resultant(objects_[b], f, x[i]);
+  }
+
+ private:
+  std::vector<ObjectLoad>* loads_ = nullptr;
+  std::vector<int> slot_;
+  std::vector<std::uint32_t> objects_;
+  std::vector<Vec<D>> r_;
+  std::size_t n_ = 0;
+};
 
 // Sends a fluid particle that crossed a wall surface back: mirrors it across the
 // surface (depth delta < 0 behind it along the unit normal n into the fluid) and, if it

@@ -241,9 +241,10 @@ struct WallTreatment {
   // wall's velocity (no-slip); false: they skip wall particles (free-slip through the
   // particles; a surface method may add its own wall friction).
   bool viscous_wall_particles = true;
-  // A method that keeps wall particles out of the sums but writes the reaction of its own
-  // wall force on them into the fluid force field (FluidForceRequest) when a rigid body
-  // asks: rigid bodies then work with it (repulsive walls do).
+  // A method that keeps wall particles out of the sums but gives the reaction of its own
+  // wall force when a rigid body asks (FluidForceRequest): on the wall particles (the
+  // repulsive walls) or as a resultant per object (the ghost and semi-analytic walls).
+  // Rigid bodies work with it; without it they are refused.
   bool writes_fluid_force = false;
 };
 
@@ -258,16 +259,30 @@ struct Integrand {
   std::function<void(double dt)> drift, kick;
 };
 
-// The force of the fluid on each wall particle, asked for by the rigid bodies: `field`
-// holds the sum over the wall particle's fluid neighbours of the exact reaction of the
-// pair terms those fluid particles feel from it (N, N per metre of span in 2D; gravity
-// not included; docs/physics/coupling.md 7.1). The core sets it to zero at the start of
-// the rates phase; each force stage adds its share (accumulates(field, kWall)) and names
-// itself in `writers`. Without a request (`active` false) nothing is computed.
+// The resultant of the fluid's force on one wall object in one rate evaluation: force (N;
+// N per metre of span in 2D) and torque about the origin of the coordinates (N m; in 2D
+// only z), gravity not included.
+struct ObjectLoad {
+  double force[3] = {0, 0, 0};
+  double torque[3] = {0, 0, 0};
+};
+
+// The force of the fluid on the rigid bodies, asked for by them (docs/physics/coupling.md
+// 7.1). `field` holds, on each wall particle, the sum over its fluid neighbours of the
+// exact reaction of the pair terms those fluid particles feel from it (the particle wall
+// methods, and repulsive walls). A wall method with no per-particle wall force (ghost and
+// semi-analytic walls) adds the resultant on each object in `objects` to `object_loads`
+// (indexed by the object's group) instead. The core sets both to zero at the start of
+// the rates phase; each force stage adds its share (declaring accumulates(field, kWall)
+// for its place in the order, writing object_loads only after its parallel loop, in
+// particle order) and names itself in `writers`. A body's load is the sum of its particles'
+// field and its object load. Without a request (`active` false) nothing is computed.
 struct FluidForceRequest {
   bool active = false;
   VectorField field{};
   std::vector<std::string> writers;
+  std::vector<std::uint32_t> objects;  // groups of the objects whose load is asked
+  std::vector<ObjectLoad>* object_loads = nullptr;  // by group; owned by the core
 };
 
 // What the integrator drives: rate evaluations and the time step.
@@ -362,10 +377,11 @@ class SetupContext {
   virtual void add_summary_figure(const std::string& name, std::function<double()> value) = 0;
   // Degrees of freedom that the integrator advances with the fluid (a rigid body's).
   virtual void add_integrand(Integrand integrand) = 0;
-  // Asks the force stages for the fluid force on every wall particle (FluidForceRequest)
-  // and returns its field. Components of kind "rigid_body" are set up first, so that
-  // the boundary and the force stages see the request; a later request is refused.
-  virtual VectorField request_fluid_force() = 0;
+  // Asks the force stages for the fluid force on object `object` (FluidForceRequest) and
+  // returns the field of the per-particle part. Components of kind "rigid_body" are set
+  // up first, so that the boundary and the force stages see the request; a later request
+  // is refused.
+  virtual VectorField request_fluid_force(std::uint32_t object) = 0;
   // For a force stage: what is asked for (`active` false: nothing). A stage that
   // adds to it calls add_fluid_force_writer() and declares accumulates(request.field, kWall);
   // a stage that adds fluid-wall pair forces but cannot write their reaction refuses a
