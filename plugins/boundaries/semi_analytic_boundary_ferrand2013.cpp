@@ -299,10 +299,15 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
     double surface, positive, hydro, volume, delta;
   };
   bool integrals(std::size_t f, const Vec<D>& x, double p_over_rho, bool volume, Pair& out) const {
-    out.face = std::uint32_t(f);
-    return element_integrals(current_[f], group_[f], x, p_over_rho, volume, out);
+    // `out` is written only for a pair: find_pairs fills slot after slot, and the slot
+    // after a particle's last pair is the next particle's, filled by another thread.
+    Pair pair{};
+    if (!element_integrals(current_[f], group_[f], x, p_over_rho, volume, pair)) return false;
+    pair.face = std::uint32_t(f);
+    out = pair;
+    return true;
   }
-  // The same for element e of object `group` (all but out.face).
+  // The same for element e of object `group` (all but out.face; `out` is scratch).
   bool element_integrals(const WallElement<D>& e, std::uint32_t group, const Vec<D>& x,
                          double p_over_rho, bool volume, Pair& out) const {
     const double delta = (x - e.vertex[0]).dot(e.normal);

@@ -96,6 +96,40 @@ TEST(RigidBody, BoxOfHalfTheWaterDensityFloatsAtItsArchimedesDraft) {
   EXPECT_NEAR(mean(b, "x", t0, t1), 1.0, 0.01) << "the box drifted sideways";
 }
 
+// The shipped box with ghost walls and with semi-analytic walls in place of the dummy
+// particles (docs/physics/coupling.md 7.1): ghost walls give the body the reaction of their
+// ghost forces, semi-analytic walls the Shepard wall pressure over the body's elements. Its
+// mean draft over the second second within 2 % of Archimedes', the fluid force within 1 %
+// of the weight, no sideways drift (measured: ghost +0.04 %, -0.02 %; semi-analytic
+// -0.35 %, +0.04 %; the third second as with dummy walls: +0.62 % and +0.36 %).
+nlohmann::json with_walls(nlohmann::json json, const std::string& walls) {
+  if (walls == "boundary.ghost") {
+    json["components"][1] = {{"type", walls}, {"alpha", 0.02}};
+  } else {
+    json["components"][1] = {{"type", walls}};
+    json["discretisation"]["smoothing_ratio"] = 2;  // as the semi-analytic dam breaks
+  }
+  return json;
+}
+
+TEST(RigidBody, BoxFloatsAtItsArchimedesDraftWithGhostAndSemiAnalyticWalls) {
+  for (const char* walls : {"boundary.ghost", "boundary.semi_analytic"}) {
+    SCOPED_TRACE(walls);
+    auto json = with_walls(faster(test::shipped_scene("floating_box2d.json")), walls);
+    json["probes"] = nlohmann::json::array();
+    json["run"]["end_time"] = 2.0;
+    const test::TempDir dir;
+    run_scene(json, dir);
+    const Table b = body_probe(dir);
+    const double B = 0.4, H = 0.2, M = 500 * B * H, D = M / (kRho * B), surface = 0.5;
+    const double draft = surface - (mean(b, "y", 1.0, 2.0) - H / 2);
+    EXPECT_NEAR(draft, D, 0.02 * D) << "draft " << draft << " m, Archimedes " << D << " m";
+    const double fy = mean(b, "fy", 1.0, 2.0);
+    EXPECT_NEAR(fy, M * kG, 0.01 * M * kG) << "fluid force " << fy << " N/m, weight " << M * kG;
+    EXPECT_NEAR(mean(b, "x", 1.0, 2.0), 1.0, 0.01) << "the box drifted sideways";
+  }
+}
+
 // Free heave decay (docs/physics/coupling.md 7.4): the shipped decay flume, a box of
 // B = 0.4 m, height 0.4 m, density 500 (draft D = 0.2 m) in heave only, released 0.1 D
 // below its equilibrium (bottom at 0.28 m instead of 0.3 m) in a tank whose ends damp the
@@ -254,6 +288,53 @@ TEST(RigidBody, FluidAndBodyMomentumIsConserved) {
     EXPECT_GT(exchanged, 0.1 * M * 0.2) << "the fluid barely slowed the body: no exchange to test";
     EXPECT_LT(worst, 1e-8 * M * 0.2) << "fluid + body momentum changed by " << worst << " kg m/s";
   }
+}
+
+// Momentum exchange with ghost walls: ghosts act on the fluid only, and the body takes
+// the reaction of each ghost force, so fluid + body momentum is conserved wherever the fluid
+// stays clear of the other walls. Ghost walls refuse periodic domains: a square of water
+// without gravity, 0.2 m (2.5 supports) from the walls of a closed tank, with the moving
+// body in it (it spreads by about 0.01 m). Measured: 2e-9 kg m/s (the probes'
+// digits) of 4.5 exchanged.
+TEST(RigidBody, FluidAndBodyMomentumIsConservedWithGhostWalls) {
+  nlohmann::json json = with_walls(test::shipped_scene("floating_box2d.json"), "boundary.ghost");
+  json["fluid"]["gravity"] = {0, 0};
+  json["fluid"]["expected_speed"] = 0.5;
+  json["domain"] = {{"min", {-0.2, -0.2}}, {"max", {1.4, 1.4}}};
+  json["geometry"] = {{{"type", "fluid_box"},
+                       {"name", "water"},
+                       {"min", {0.2, 0.2}},
+                       {"max", {1.0, 1.0}},
+                       {"hydrostatic", false}},
+                      {{"type", "wall_box"}, {"name", "tank"}, {"min", {0, 0}}, {"max", {1.2, 1.2}}},
+                      {{"type", "wall_block"},
+                       {"name", "box"},
+                       {"min", {0.5, 0.5}},
+                       {"max", {0.7, 0.7}},
+                       {"displaces_fluid", true}}};
+  json["components"][2] = {{"type", "body.rigid"},    {"object", "box"},
+                           {"density", 1000},         {"velocity", {0.2, 0.1}},
+                           {"angular_velocity", 1.0}, {"interval", 0.0}};
+  json["probes"] = {{{"type", "probe.conservation"}, {"name", "conservation"}, {"interval", 0.0}}};
+  json["run"]["end_time"] = 0.5;
+  json = faster(json);
+  const test::TempDir dir;
+  run_scene(json, dir);
+  const Table b = body_probe(dir);
+  const Table f = read_table(dir.file("out/probes/conservation.csv"));
+  ASSERT_EQ(b.rows(), f.rows());
+  const double M = 1000 * 0.2 * 0.2, support = 2 * 1.5 * 0.02;
+  double worst = 0, exchanged = 0, clearance = INFINITY;
+  for (std::size_t i = 0; i < b.rows(); ++i) {
+    worst = std::max({worst, std::abs(f["px"][i] + M * b["vx"][i] - f["px"][0] - M * b["vx"][0]),
+                      std::abs(f["py"][i] + M * b["vy"][i] - f["py"][0] - M * b["vy"][0])});
+    exchanged = std::max(exchanged, std::abs(M * (b["vx"][i] - b["vx"][0])));
+    clearance = std::min({clearance, f["min_x"][i], f["min_y"][i], 1.2 - f["max_x"][i],
+                          1.2 - f["max_y"][i]});
+  }
+  ASSERT_GT(clearance, support) << "the water reached the tank's walls: their forces act";
+  EXPECT_GT(exchanged, 0.1 * M * 0.2) << "the fluid barely slowed the body: no exchange to test";
+  EXPECT_LT(worst, 1e-8 * M * 0.2) << "fluid + body momentum changed by " << worst << " kg m/s";
 }
 
 // 3D, six degrees of freedom (docs/physics/coupling.md 7.4): the shipped cube (a = 0.24 m, density

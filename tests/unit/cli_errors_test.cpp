@@ -365,10 +365,15 @@ namespace {
 // Rigid bodies (issue 15): what the coupling cannot do is refused with its place.
 TEST(CliErrors, RigidBodyWithoutItsPrerequisitesIsRefused) {
   const std::string scene = std::string(FLUMEN_SOURCE_DIR) + "/configs/floating_box2d.json";
-  expect_error(run_flumen("plan " + scene + " --set components.1.type=boundary.ghost"),
-               scene +
-                   ":/components: body.rigid needs the fluid force on its wall particles, "
-                   "which boundary.ghost does not give");
+  // The separate fluid components do not give the body its load (fluid.wcsph does).
+  auto separate = test::shipped_scene("floating_box2d.json");
+  separate["components"][0] = {{"type", "fluid.momentum"}};
+  separate["components"].push_back({{"type", "fluid.continuity"}});
+  const BadScene bad(separate);
+  expect_error(run_flumen("plan " + bad.path),
+               bad.path +
+                   ":/components/0: the scene has rigid bodies, whose fluid force this component "
+                   "does not yet give; use fluid.wcsph");
   expect_error(run_flumen("plan " + scene + " --set components.2.mass=5"),
                scene + ":/components/2/mass: give the body's density or its mass, not both");
   expect_error(run_flumen("plan " + scene + " --set components.2.object=water"),
