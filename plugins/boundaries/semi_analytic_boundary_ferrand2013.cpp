@@ -203,6 +203,11 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
 
  private:
   // The closed forms are those of the Wendland C2 kernel: check the kernel's shape.
+  // The largest relative mismatch between the lattice's v.sum_b V_b grad W_ab and the
+  // analytic v.grad gamma that the consistent form takes for the lattice (2-20 % in the
+  // first rows of a filled support); beyond it a free surface is inside the support, and the
+  // analytic value is kept.
+  static constexpr double kLatticeMismatch = 0.25;
   static void check_wendland(const Kernel& k) {
     const double sigma = D == 2 ? 7.0 / (4.0 * std::numbers::pi) : 21.0 / (16.0 * std::numbers::pi);
     const double shape[3] = {1.0, 0.1875, 0.0};  // w(0), w(1), w(2) of (1 - q/2)^4 (1 + 2q)
@@ -521,8 +526,10 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
         }
         // Along each wall-normal direction v (eigenvectors of M with eigenvalues above
         // 1e-3 of the largest) the discrete v.sum_b V_b grad W_ab replaces v.grad gamma,
-        // limited to [1/2, 3/2] of it: the lattice mismatch is 2-20 %, a larger one means
-        // a free surface inside the support, where the standard form must stay.
+        // where they differ by at most kLatticeMismatch: a larger mismatch means a free
+        // surface inside the support, where the standard form must stay. (Clamping the
+        // lattice value to [1/2, 3/2] of the analytic one instead made the pressure at a
+        // wall under impact swing between -0.4 and +8 rho g H: Buchner's P1, measured.)
         const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>> eig(normals);
         const double top = eig.eigenvalues().maxCoeff();
         const Vec<D>& grad = grad_gamma[a];
@@ -534,7 +541,9 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
           if (v.dot(grad) < 0) v = -v;
           const double analytic = v.dot(grad), lattice = v.dot(discrete) / rho[a];
           const double used =
-              analytic > 0 ? std::clamp(lattice, 0.5 * analytic, 1.5 * analytic) : analytic;
+              analytic > 0 && std::abs(lattice - analytic) <= kLatticeMismatch * analytic
+                  ? lattice
+                  : analytic;
           sum_a += (2 * pa * used) * v;
         }
       }

@@ -97,7 +97,8 @@ TEST_P(DamBreakFront, SurgeFrontAgainstKoshizukaOka) {
   // evaluation a step, against two of the symplectic scheme) and the fluid terms in one
   // pass (fluid.wcsph, the same rates to round-off). Measured (2026-12-16), front error
   // with the shipped scheme and with this one: dummy 4.61 % and 4.62 %, repulsive 10.60 %
-  // both, ghost 8.08 % and 8.24 %, semi-analytic 1.51 % and 1.55 %.
+  // both, ghost 8.08 % and 8.24 %, semi-analytic 1.51 % and 1.55 % (1.79 % with velocity Verlet
+  // since the consistent form acts on every wall, 2026-12-17).
   json["integrator"] = test::predicted_velocity_verlet(0.2);
   const test::SceneFile scene(test::fused_fluid_terms(json));
   PluginCatalog catalog({FLUMEN_PLUGIN_BUILD_DIR});
@@ -115,7 +116,7 @@ TEST_P(DamBreakFront, SurgeFrontAgainstKoshizukaOka) {
 }
 
 // Measured (dp = L/40): dummy 4.6 %, repulsive 10.6 %, ghost (no slip) 8.2 %,
-// semi-analytic 1.6 %; every method's front runs ahead of the experiment except the
+// semi-analytic 1.8 %; every method's front runs ahead of the experiment except the
 // semi-analytic one with its no-slip wall term (free slip: 4.3 %).
 INSTANTIATE_TEST_SUITE_P(
     WallMethods, DamBreakFront,

@@ -104,17 +104,19 @@ TEST_P(DamBreakBuchner, PressureAtP1) {
 }
 
 // Dummy walls (measured +1.6 %, +9 %, -22 %) meet the experiment; the others are slower
-// at the front and lose much of the impulse, and their impact peak is a spike (dynamic
-// 0.52, ghost 1.87, semi-analytic 4.26 against 0.69), not asserted: measured arrival
-// +13.7 %, +10.9 %, +5.4 %, impulse -41 %, -42 %, -38 %. Repulsive walls (Kajtar form):
-// arrival +10 %, peak 0.44 (-35 %), impulse -37 % (Kos form: +17.5 %, 0.48, -31 %).
+// at the front and lose much of the impulse, and the impact peak of dynamic and ghost walls
+// is off (0.52, 1.87 against 0.69), not asserted: measured arrival +13.7 %, +10.9 %,
+// impulse -41 %, -42 %. Semi-analytic walls: arrival +5.4 %, peak 0.674 (-2 %), impulse
+// -36 % (2026-12-17, the consistent form on every wall; before, on the right wall the
+// standard one and a spike of 4.26). Repulsive walls (Kajtar form): arrival +10 %, peak
+// 0.44 (-35 %), impulse -37 % (Kos form: +17.5 %, 0.48, -31 %).
 INSTANTIATE_TEST_SUITE_P(
     WallMethods, DamBreakBuchner,
     ::testing::Values(BuchnerCase{"boundary.dummy", false, 0.05, 0.25, 0.30},
                       BuchnerCase{"boundary.dynamic", false, 0.16, -1, 0.45},
                       BuchnerCase{"boundary.repulsive", false, 0.14, -1, 0.45},
                       BuchnerCase{"boundary.ghost", true, 0.14, -1, 0.45, R"({"alpha": 0.02})"},
-                      BuchnerCase{"boundary.semi_analytic", true, 0.08, -1, 0.42}),
+                      BuchnerCase{"boundary.semi_analytic", true, 0.08, 0.25, 0.42}),
     [](const auto& info) {
       std::string n = info.param.wall_method;
       return n.substr(n.find('.') + 1);

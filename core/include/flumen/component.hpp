@@ -267,8 +267,8 @@ struct ObjectLoad {
   double torque[3] = {0, 0, 0};
 };
 
-// The force of the fluid on the rigid bodies, asked for by them (docs/physics/coupling.md
-// 7.1). `field` holds, on each wall particle, the sum over its fluid neighbours of the
+// The force of the fluid on the rigid bodies, asked for by them
+// (docs/physics/coupling.md 7.1). `field` holds, on each wall particle, the sum over its fluid neighbours of the
 // exact reaction of the pair terms those fluid particles feel from it (the particle wall
 // methods, and repulsive walls). A wall method with no per-particle wall force (ghost and
 // semi-analytic walls) adds the resultant on each object in `objects` to `object_loads`
