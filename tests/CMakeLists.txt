@@ -60,7 +60,9 @@ flumen_test(unit_tests unit 1
   unit/interpolation_test.cpp
   unit/stage_planner_test.cpp
   unit/linear_wave_theory_test.cpp
+  unit/sediment_model_test.cpp
   ${PROJECT_SOURCE_DIR}/plugins/waves/linear_wave_theory.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/sediment/sediment_model.cpp
   ${PROJECT_SOURCE_DIR}/plugins/corrections/kernel_gradient_correction.cpp
   ${PROJECT_SOURCE_DIR}/plugins/motions/time_series.cpp
   ${PROJECT_SOURCE_DIR}/plugins/boundaries/semi_analytic_wendland2d.cpp
@@ -68,6 +70,7 @@ flumen_test(unit_tests unit 1
 # The plugins' own sources built into the unit tests are not test code.
 set_source_files_properties(
   ${PROJECT_SOURCE_DIR}/plugins/waves/linear_wave_theory.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/sediment/sediment_model.cpp
   ${PROJECT_SOURCE_DIR}/plugins/corrections/kernel_gradient_correction.cpp
   ${PROJECT_SOURCE_DIR}/plugins/motions/time_series.cpp
   ${PROJECT_SOURCE_DIR}/plugins/boundaries/semi_analytic_wendland2d.cpp

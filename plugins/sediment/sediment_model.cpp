@@ -1,0 +1,53 @@
+#include "sediment_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace flumen::sediment {
+
+double saturated_density(double grain_density, double water_density, double porosity) {
+  return grain_density * (1 - porosity) + water_density * porosity;
+}
+
+double yield_stress(double cohesion, double friction_angle, double pressure, double pore_pressure) {
+  return cohesion + std::max(pressure - pore_pressure, 0.0) * std::tan(friction_angle);
+}
+
+MixtureViscosity mixture_viscosity(double yield_stress, double shear_rate, double water_viscosity,
+                                   double limiting_viscosity) {
+  constexpr double kShearRateFloor = 1e-6;  // 1/s (docs/physics/sediment.md 8.2)
+  const double mu = yield_stress / (std::abs(shear_rate) + kShearRateFloor) + water_viscosity;
+  if (mu >= limiting_viscosity) return {limiting_viscosity, true};
+  return {mu, false};
+}
+
+double critical_shields_van_rijn(double grain_reynolds) {
+  if (grain_reynolds < 1) return 0.1;
+  if (grain_reynolds > 500) return 0.068;
+  return 0.010595 * std::log(grain_reynolds) + 0.110476 / grain_reynolds + 0.0027197;
+}
+
+double shields_number(double friction_velocity, double grain_density, double water_density,
+                      double d50, double gravity) {
+  return water_density * friction_velocity * friction_velocity /
+         (gravity * (grain_density - water_density) * d50);
+}
+
+double friction_velocity(double speed, double height, double kinematic_viscosity,
+                         double roughness) {
+  constexpr double kKarman = 0.41;
+  if (speed == 0) return 0;
+  const double u = std::abs(speed);
+  // Start from the rough law (z0 = k_s/30) and iterate u* = kappa U / ln(z/z0(u*)): the
+  // map contracts because ln(z/z0) varies slowly with u*.
+  double ustar = kKarman * u / std::log(30 * height / roughness);
+  for (int k = 0; k < 100; ++k) {
+    const double z0 = 0.11 * kinematic_viscosity / ustar + roughness / 30;
+    const double next = kKarman * u / std::log(height / z0);
+    if (std::abs(next - ustar) <= 1e-14 * next) return next;
+    ustar = next;
+  }
+  return ustar;
+}
+
+}  // namespace flumen::sediment

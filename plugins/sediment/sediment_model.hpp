@@ -1,0 +1,44 @@
+// The constitutive and erosion laws of the sediment phase (docs/physics/sediment.md 8.2-8.3, after
+// Manenti et al. 2012 and the SPHERA documentation): the saturated mixture, the Mohr-Coulomb
+// yield stress, the regularised Bingham-like viscosity with its rigid regime, and the
+// Shields-van Rijn erosion criterion with the log-law friction velocity.
+#pragma once
+
+namespace flumen::sediment {
+
+// Density of the saturated mixture (kg/m^3), rho_sat = rho_s (1 - n) + rho_w n, for grains
+// of density rho_s, water of density rho_w and porosity n in [0, 1).
+double saturated_density(double grain_density, double water_density, double porosity);
+
+// Mohr-Coulomb yield stress (Pa), tau_y = c' + p' tan(phi), with the effective pressure
+// p' = max(p - p_w, 0) (p the mixture's pressure, p_w the pore water pressure, Pa), the
+// cohesion c' (Pa) and the friction angle phi (rad).
+double yield_stress(double cohesion, double friction_angle, double pressure, double pore_pressure);
+
+// The Bingham-like viscosity (Pa s) of a mixture particle and its regime: with the shear
+// rate |gamma| = 2 sqrt(I2(e)) (1/s),
+//   mu = min(mu_max, tau_y / (|gamma| + eps) + mu_w),  eps = 1e-6 1/s;
+// rigid when mu reaches the limiting viscosity mu_max (the particle is then held fixed).
+struct MixtureViscosity {
+  double viscosity;
+  bool rigid;
+};
+MixtureViscosity mixture_viscosity(double yield_stress, double shear_rate, double water_viscosity,
+                                   double limiting_viscosity);
+
+// Critical Shields number of van Rijn (1993) as a function of the grain Reynolds number
+// Re* = k_s u* / nu: 0.1 below 1; 0.010595 ln Re* + 0.110476 / Re* + 0.0027197 up to 500;
+// 0.068 above.
+double critical_shields_van_rijn(double grain_reynolds);
+
+// Shields number theta = rho_w u*^2 / (g (rho_s - rho_w) d50) of a friction velocity u*
+// (m/s) on grains of median diameter d50 (m).
+double shields_number(double friction_velocity, double grain_density, double water_density,
+                      double d50, double gravity);
+
+// Friction velocity u* (m/s) of a flow of speed U (m/s) at height z (m) above the bed from
+// the log law U = (u*/kappa) ln(z/z0), kappa = 0.41, z0 = 0.11 nu/u* + k_s/30 (hydraulically
+// smooth to rough; van Rijn 1993), by fixed-point iteration; 0 for U = 0. Requires z > z0.
+double friction_velocity(double speed, double height, double kinematic_viscosity, double roughness);
+
+}  // namespace flumen::sediment

@@ -1,0 +1,88 @@
+// The sediment phase's laws (issue 16; docs/physics/sediment.md 8.1-8.3): each against an exact
+// property or the published curve it fits.
+#include "../../plugins/sediment/sediment_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace flumen::sediment {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+// The mixture of the SPHERA flushing case (docs/physics/sediment.md 8.4: 1750 kg/m^3) is, for
+// quartz grains (2650 kg/m^3), the porosity n = (2650 - 1750) / (2650 - 1000) = 0.545.
+TEST(SedimentModel, SaturatedDensityMixesGrainsAndPoreWater) {
+  EXPECT_DOUBLE_EQ(saturated_density(2650, 1000, 0), 2650);
+  EXPECT_NEAR(saturated_density(2650, 1000, 900.0 / 1650), 1750, 1e-9);
+  EXPECT_NEAR(saturated_density(2650, 1000, 0.4), 1990, 1e-9);
+}
+
+// tau_y = c' + p' tan(phi): no friction without effective pressure (a liquefied or
+// buoyant bed keeps only its cohesion); at phi = 45 degrees tau_y - c' = p'.
+TEST(SedimentModel, YieldStressGrowsWithTheEffectivePressureOnly) {
+  EXPECT_DOUBLE_EQ(yield_stress(10, 30 * kDeg, 5000, 5000), 10);
+  EXPECT_DOUBLE_EQ(yield_stress(10, 30 * kDeg, 4000, 5000), 10);
+  EXPECT_NEAR(yield_stress(0, 45 * kDeg, 8000, 5000), 3000, 1e-9);
+  EXPECT_NEAR(yield_stress(0, 30 * kDeg, 8000, 5000), 3000 / std::sqrt(3.0), 1e-9);
+}
+
+// Sheared fast, the regularised viscosity gives Bingham's law tau = tau_y + mu_w |gamma|
+// (up to tau_y eps/|gamma|); at rest it reaches the limiting viscosity: rigid.
+TEST(SedimentModel, MixtureViscosityIsBinghamWhenShearedAndRigidAtRest) {
+  const double tau_y = 50, mu_w = 1e-3, mu_max = 1e4;
+  for (double rate : {0.1, 1.0, 10.0, 100.0}) {
+    const auto m = mixture_viscosity(tau_y, rate, mu_w, mu_max);
+    EXPECT_FALSE(m.rigid) << rate;
+    EXPECT_NEAR(m.viscosity * rate, tau_y + mu_w * rate, tau_y * 1e-6 / rate + 1e-12) << rate;
+  }
+  const auto still = mixture_viscosity(tau_y, 0.0, mu_w, mu_max);
+  EXPECT_TRUE(still.rigid);
+  EXPECT_DOUBLE_EQ(still.viscosity, mu_max);
+  // The regime changes where tau_y / |gamma| + mu_w = mu_max.
+  const double threshold = tau_y / (mu_max - mu_w);
+  EXPECT_TRUE(mixture_viscosity(tau_y, 0.9 * threshold, mu_w, mu_max).rigid);
+  EXPECT_FALSE(mixture_viscosity(tau_y, 1.1 * threshold, mu_w, mu_max).rigid);
+}
+
+// Van Rijn's fit of the Shields curve: its minimum lies where d/dRe* = 0, Re* =
+// 0.110476/0.010595 = 10.4, at theta_c = 0.038, the trough of the Shields diagram (0.03-0.04
+// near Re* = 10); at Re* = 500 it meets the rough-turbulent constant 0.068 within 2 %.
+TEST(SedimentModel, CriticalShieldsNumberFollowsTheShieldsCurve) {
+  double lowest = 1, at = 0;
+  for (double r = 1; r <= 500; r *= 1.001) {
+    const double theta = critical_shields_van_rijn(r);
+    if (theta < lowest) lowest = theta, at = r;
+  }
+  EXPECT_NEAR(at, 10.43, 0.05);
+  EXPECT_GT(lowest, 0.03);
+  EXPECT_LT(lowest, 0.04);
+  EXPECT_NEAR(critical_shields_van_rijn(499.999), 0.068, 0.02 * 0.068);
+  EXPECT_DOUBLE_EQ(critical_shields_van_rijn(0.5), 0.1);
+  EXPECT_DOUBLE_EQ(critical_shields_van_rijn(1000), 0.068);
+}
+
+// theta = rho_w u*^2 / (g (rho_s - rho_w) d50): sand of d50 = 0.5 mm under u* = 2 cm/s.
+TEST(SedimentModel, ShieldsNumberOfAFrictionVelocity) {
+  EXPECT_NEAR(shields_number(0.02, 2650, 1000, 0.5e-3, 9.81), 1000 * 4e-4 / (9.81 * 1650 * 0.5e-3),
+              1e-12);
+}
+
+// The friction velocity is the fixed point of the log law: a speed made from a known u* at
+// height z gives that u* back, in the smooth, transitional and rough regimes; with a
+// vanishing viscosity it is the rough law kappa U / ln(30 z / k_s).
+TEST(SedimentModel, FrictionVelocityInvertsTheLogLaw) {
+  const double nu = 1e-6, ks = 3 * 0.5e-3, z = 0.02, kappa = 0.41;
+  for (double ustar : {1e-3, 1e-2, 5e-2, 0.2}) {
+    const double z0 = 0.11 * nu / ustar + ks / 30;
+    const double U = ustar / kappa * std::log(z / z0);
+    EXPECT_NEAR(friction_velocity(U, z, nu, ks), ustar, 1e-12 * ustar) << ustar;
+  }
+  EXPECT_NEAR(friction_velocity(0.5, z, 1e-14, ks), kappa * 0.5 / std::log(30 * z / ks), 1e-9);
+  EXPECT_EQ(friction_velocity(0, z, nu, ks), 0);
+}
+
+}  // namespace
+}  // namespace flumen::sediment
