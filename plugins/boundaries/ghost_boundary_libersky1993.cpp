@@ -299,8 +299,7 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
   // The reaction -m_i a_ik of ghost k on the rigid bodies among its walls, split evenly
   // between the walls of its reflection (a corner ghost), as in the force probe.
   void add_reaction(std::size_t i, int mask, const Vec<D>& f) {
-    int walls = 0;
-    for (std::size_t q = 0; q < planes_.size(); ++q) walls += (mask >> q) & 1;
+    const int walls = std::popcount(static_cast<unsigned>(mask));
     for (std::size_t q = 0; q < planes_.size(); ++q) {
       if (!((mask >> q) & 1)) continue;
       const int slot = reactions_.slot(planes_[q].group);
@@ -351,8 +350,7 @@ class GhostBoundaryLibersky1993 final : public Component<D> {
       collect(i, c, s);
       for (std::size_t k = 0; k < s.r.size(); ++k) {
         const Vec<D> f = -m[i] * acceleration(p[i], rho[i], s, k);
-        int walls = 0;
-        for (std::size_t q = 0; q < planes_.size(); ++q) walls += (s.op[k] >> q) & 1;
+        const int walls = std::popcount(static_cast<unsigned>(s.op[k]));
         // Applied at the foot of i on each wall of the reflection (torque).
         for (std::size_t q = 0; q < planes_.size(); ++q) {
           if (!((s.op[k] >> q) & 1)) continue;

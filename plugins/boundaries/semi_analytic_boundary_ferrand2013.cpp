@@ -404,13 +404,7 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
   void refresh_faces() {
     for (std::size_t f = 0; f < faces_.size(); ++f) {
       const std::uint32_t g = group_[f];
-      if (!motion_.moving(g)) {
-        current_[f] = faces_[f];
-        continue;
-      }
-      for (int k = 0; k < faces_[f].vertex_count; ++k)
-        current_[f].vertex[k] = motion_.to_world(g, faces_[f].vertex[k]);
-      current_[f].normal = motion_.rotate(g, faces_[f].normal);
+      current_[f] = motion_.moving(g) ? motion_.place(g, faces_[f]) : faces_[f];
     }
   }
 
@@ -571,10 +565,7 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
     const auto kind = c[kind_];
     for_each_particle(body_elements_.size(), [&](std::size_t k) {
       BodyElement& b = body_elements_[k];
-      b.now = b.reference;
-      for (int v = 0; v < b.now.vertex_count; ++v)
-        b.now.vertex[v] = motion_.to_world(b.group, b.reference.vertex[v]);
-      b.now.normal = motion_.rotate(b.group, b.reference.normal);
+      b.now = motion_.place(b.group, b.reference);
       double pressure = 0, weight = 0;
       Pair q{};
       c.cells.for_each_candidate(b.now.centroid(), [&](std::uint32_t a) {

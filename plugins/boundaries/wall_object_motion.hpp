@@ -33,6 +33,13 @@ class WallObjectMotion {
     return objects_[g].to_reference(x);
   }
   Vec<D> rotate(std::uint32_t g, const Vec<D>& n) const { return objects_[g].rotate(n); }
+  // Wall element e of object g at t = 0, where it is now.
+  WallElement<D> place(std::uint32_t g, const WallElement<D>& e) const {
+    WallElement<D> now = e;
+    for (int k = 0; k < e.vertex_count; ++k) now.vertex[k] = to_world(g, e.vertex[k]);
+    now.normal = rotate(g, e.normal);
+    return now;
+  }
   Vec<D> velocity_at(std::uint32_t g, const Vec<D>& x) const { return objects_[g].velocity_at(x); }
   Vec<D> acceleration_at(std::uint32_t g, const Vec<D>& x) const {
     return objects_[g].acceleration_at(x);
