@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -128,6 +129,10 @@ std::vector<GeometryObject> parse_geometry(const Scene& scene) {
     obj.path = path;
     obj.params = validate_parameters(info->schema(), o, scene.file, path, type, scene.dimension);
     obj.fluid = info->fluid;
+    if (obj.fluid) {
+      obj.sediment = obj.params.string("phase") == "sediment";
+      obj.rest_density = obj.params.number("density");
+    }
     obj.name = obj.params.string("name").empty() ? type + "_" + std::to_string(k)
                                                  : obj.params.string("name");
     for (const auto& other : objects)
@@ -209,6 +214,58 @@ double estimate_particle_count(const std::vector<GeometryObject>& objects, doubl
   return total;
 }
 
+namespace {
+
+// The hydrostatic density of the fluid particles of objects with "hydrostatic": true in a
+// scene of several rest densities: down each lattice column (bins of dp across the up
+// axis), from p = rho_k g dp/2 at its top particle, p grows by g (rho_a + rho_b)/2 dz
+// between neighbours a, b of the column (by g (rho_a + rho_b) dp/2 across a gap wider
+// than 1.5 dp, as if it were empty), and rho = (rho_k/rho0) EOS^-1(p rho0/rho_k), the
+// equation of state of phase k (docs/physics/sediment.md 8.1).
+template <int D>
+void layered_hydrostatic_density(const std::vector<GeometryObject>& objects,
+                                 const std::vector<double>& object_density, const SceneConstants& c,
+                                 const EquationOfState& eos, const std::vector<Vec<D>>& x,
+                                 const std::vector<std::uint8_t>& kind,
+                                 const std::vector<std::uint32_t>& group,
+                                 std::vector<double>& rho) {
+  const double dp = c.spacing;
+  const double g = std::abs(c.gravity[D - 1]);
+  Vec<D> lo = Vec<D>::Constant(INFINITY);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (kind[i] == kFluid) lo = lo.cwiseMin(x[i]);
+  std::map<std::array<long, 2>, std::vector<std::uint32_t>> columns;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (kind[i] != kFluid) continue;
+    std::array<long, 2> key{0, 0};
+    for (int d = 0; d + 1 < D; ++d) key[d] = std::lround((x[i][d] - lo[d]) / dp);
+    columns[key].push_back(static_cast<std::uint32_t>(i));
+  }
+  for (auto& [key, column] : columns) {
+    std::sort(column.begin(), column.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return x[a][D - 1] > x[b][D - 1]; });
+    double pressure = 0;
+    for (std::size_t k = 0; k < column.size(); ++k) {
+      const std::uint32_t i = column[k];
+      const double rho_k = object_density[group[i]];
+      if (k == 0) {
+        pressure = rho_k * g * 0.5 * dp;
+      } else {
+        const std::uint32_t above = column[k - 1];
+        const double dz = x[above][D - 1] - x[i][D - 1];
+        const double mean = 0.5 * (object_density[group[above]] + rho_k);
+        pressure += g * mean * (dz > 1.5 * dp ? dp : dz);
+      }
+      if (objects[group[i]].params.boolean("hydrostatic"))
+        rho[i] = rho_k / c.density * eos.density_of(pressure * c.density / rho_k);
+      else
+        rho[i] = rho_k;
+    }
+  }
+}
+
+}  // namespace
+
 template <int D>
 void build_particles(const std::vector<GeometryObject>& objects, const SceneConstants& c,
                      const EquationOfState& eos, int default_layers, ParticleStore<D>& p) {
@@ -219,6 +276,14 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
   std::vector<double> rho;
   std::vector<std::uint8_t> kind;
   std::vector<std::uint32_t> group;
+  // The rest density of each object's particles, and whether the scene has more than one.
+  std::vector<double> object_density(objects.size(), c.density);
+  bool layered = false;
+  for (std::size_t k = 0; k < objects.size(); ++k)
+    if (objects[k].fluid && objects[k].rest_density > 0) {
+      object_density[k] = objects[k].rest_density;
+      layered |= object_density[k] != c.density;
+    }
   // Walls start at the hydrostatic density of the fluid column above them (the highest
   // fluid surface), so that walls whose density evolves start in equilibrium.
   double surface = -INFINITY;
@@ -437,6 +502,7 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
     }
     x.resize(kept), u.resize(kept), rho.resize(kept), kind.resize(kept), group.resize(kept);
   }
+  if (layered) layered_hydrostatic_density<D>(objects, object_density, c, eos, x, kind, group, rho);
   p.resize(x.size());
   auto px = p.position();
   auto pu = p.velocity();
@@ -448,10 +514,14 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
     px[i] = x[i];
     pu[i] = u[i];
     pr[i] = rho[i];
-    pm[i] = c.density * volume;
+    pm[i] = object_density[group[i]] * volume;
     pk[i] = kind[i];
     pid[i] = i;
     p.group()[i] = group[i];
+  }
+  if (layered) {
+    const auto r0 = p.scalar(p.add_scalar(kRestDensityField, "core", c.density));
+    for (std::size_t i = 0; i < x.size(); ++i) r0[i] = object_density[group[i]];
   }
 }
 

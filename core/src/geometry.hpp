@@ -21,6 +21,8 @@ struct GeometryObject {
   std::string name;  // unique; particles of object k carry group k
   Parameters params;
   bool fluid = false;
+  bool sediment = false;       // a fluid object of "phase": "sediment"
+  double rest_density = 0;     // its "density" (kg/m^3); 0: the scene's fluid.density
   std::vector<double> lo, hi;  // bounding box
   std::vector<Triangle> mesh;  // for *_mesh objects
 };
@@ -47,11 +49,19 @@ double fluid_height(const std::vector<GeometryObject>& objects, int dimension);
 double estimate_particle_count(const std::vector<GeometryObject>& objects, double spacing,
                                int dimension, int default_layers);
 
+// The name of the column of rest densities that a scene with fluid objects of more than
+// one rest density has (and only such a scene): rho_k of each particle (kg/m^3).
+inline constexpr const char* kRestDensityField = "rest_density";
+
 // Creates the particles: fluid on the lattice (i + 1/2) dp of each object's bounding
 // box, kept where inside the object, with hydrostatic density rho(z) = EOS^-1(rho0 |g|
 // (top - z)) when asked; walls in `layers` layers at (k + 1/2) dp behind their fluid-side
 // face. Mass rho0 dp^d for all. Throws when a fluid particle lies within dp/2 of a wall
 // particle (fluid overlapping a wall), naming both objects.
+// When fluid objects have rest densities rho_k other than rho0 (a sediment under water),
+// a particle's mass is rho_k dp^d, the column "rest_density" holds rho_k, and the
+// hydrostatic pressure is integrated down each lattice column through all the fluid
+// above, p = g sum rho_k dz, with rho = (rho_k/rho0) EOS^-1(p rho0/rho_k).
 template <int D>
 void build_particles(const std::vector<GeometryObject>& objects, const SceneConstants& constants,
                      const EquationOfState& eos, int default_layers, ParticleStore<D>& particles);

@@ -46,6 +46,21 @@ const Schema& domain_schema() {
   return s;
 }
 
+namespace {
+// The keys every fluid object has besides its shape: its phase and rest density.
+ParameterSpec phase_spec() {
+  return choice("phase", "water", {"water", "sediment"},
+                "water, or sediment: a saturated sediment-water mixture, moved by the scene's "
+                "component of kind sediment (sediment.mohr_coulomb; docs/physics/sediment.md)");
+}
+ParameterSpec rest_density_spec() {
+  return number("density", 0, "kg/m^3",
+                "rest density of this object's particles (a sediment: the saturated mixture, "
+                "rho_s (1 - n) + rho_w n); 0: the scene's fluid.density",
+                0, 1e5);
+}
+}  // namespace
+
 const Schema& fluid_box_schema() {
   static const Schema s = {
       text("name", "", "name of the object, for motions and probes (default: fluid_box_<index>)"),
@@ -58,6 +73,8 @@ const Schema& fluid_box_schema() {
              "(a disordered particle set; stays in the point's cell)",
              0, 0.5),
       integer("seed", 1, "seed of the jitter's random numbers (mt19937_64)", 0, 1000000000),
+      phase_spec(),
+      rest_density_spec(),
   };
   return s;
 }
@@ -100,6 +117,8 @@ const Schema& fluid_polygon_schema() {
                       0)),
       boolean("hydrostatic", true, "initialise density hydrostatically from the polygon's top"),
       vector("velocity", {}, "m/s", "initial velocity (default zero)"),
+      phase_spec(),
+      rest_density_spec(),
   };
   return s;
 }
@@ -125,6 +144,8 @@ const Schema& fluid_mesh_schema() {
       number("scale", 1, "-", "factor applied to the STL coordinates", 1e-9, 1e9),
       boolean("hydrostatic", true, "initialise density hydrostatically from the mesh's top"),
       vector("velocity", {}, "m/s", "initial velocity (default zero)"),
+      phase_spec(),
+      rest_density_spec(),
   };
   return s;
 }

@@ -101,6 +101,9 @@ class SimulationImpl<D>::Setup final : public SetupContext<D> {
     for (const auto& n : sim_.object_names_) known += (known.empty() ? "" : ", ") + n;
     throw InputError("no geometry object is named '" + name + "'; objects: " + known);
   }
+  const std::string& object_phase(std::uint32_t group) const override {
+    return sim_.object_phases_.at(group);
+  }
   void claim_wall_state() override {
     if (sim_.wall_state_claimed_)
       throw InputError(name_ + " and " + sim_.wall_state_owner_ +
@@ -214,7 +217,10 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
   const Parameters output = section("output", output_schema(), {"fields"});
   const Parameters run = section("run", run_schema());
   const auto geometry = parse_geometry(scene_);
-  for (const auto& o : geometry) object_names_.push_back(o.name);
+  for (const auto& o : geometry) {
+    object_names_.push_back(o.name);
+    object_phases_.push_back(o.fluid ? o.params.string("phase") : std::string());
+  }
 
   // Every component block is validated against its manifest schema before any
   // library is loaded.
@@ -344,6 +350,18 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
       rethrow_setup_error(file, c.path, c.name);
     }
   };
+  // A sediment phase is moved by its own component (its rheology, its rigid regime);
+  // without one it would be a heavy fluid, which nobody asked for.
+  for (const auto& o : geometry)
+    if (o.sediment && std::none_of(others.begin(), others.end(), [](const ResolvedComponent& c) {
+          return c.entry->info.kind == "sediment";
+        }))
+      throw InputError(scene_error(
+          file, o.path + "/phase",
+          "'" + o.name +
+              "' is a sediment, which needs a component of kind sediment to move it "
+              "(sediment.mohr_coulomb, docs/physics/sediment.md); add one to /components or "
+              "make the object water"));
   make(integ_c, -1);
   if (!integrator_)
     throw InputError(
@@ -396,24 +414,42 @@ SimulationImpl<D>::SimulationImpl(const Scene& scene, const PluginCatalog& catal
     const auto density = st.reads(field::density, only);
     const auto kind = st.reads(field::kind);
     const auto pressure = st.writes(field::pressure, only);
-    st.run([fluid_only, density, kind, pressure](StepContext<D>& c) {
-      const auto rho = c[density];
-      const auto p = c[pressure];
-      const auto k = c[kind];
-      for_each_block(rho.size(), [&](std::size_t b, std::size_t e) {
-        if (!fluid_only) {
-          c.eos.pressure(rho.subspan(b, e - b), p.subspan(b, e - b));
-          return;
-        }
-        for (std::size_t i = b; i < e; ++i)  // runs of fluid particles
-          if (k[i] == kFluid) {
-            std::size_t j = i;
-            while (j < e && k[j] == kFluid) ++j;
-            c.eos.pressure(rho.subspan(i, j - i), p.subspan(i, j - i));
-            i = j;
-          }
+    if (particles_.provided(kRestDensityField)) {
+      // Phases of several rest densities rho_k share the equation of state with one c0
+      // (docs/physics/sediment.md 8.1): p = (rho_k/rho0) p_EOS(rho rho0/rho_k), which for
+      // Tait is B_k ((rho/rho_k)^gamma - 1) with B_k = rho_k c0^2/gamma.
+      const auto rest = st.reads(particles_.find_scalar(kRestDensityField));
+      const double rho0 = constants_.density;
+      st.run([fluid_only, density, kind, pressure, rest, rho0](StepContext<D>& c) {
+        const auto rho = c[density];
+        const auto p = c[pressure];
+        const auto k = c[kind];
+        const auto r0 = c[rest];
+        for_each_particle(rho.size(), [&](std::size_t i) {
+          if (fluid_only && k[i] != kFluid) return;
+          p[i] = r0[i] / rho0 * c.eos.pressure_of(rho[i] * rho0 / r0[i]);
+        });
       });
-    });
+    } else {
+      st.run([fluid_only, density, kind, pressure](StepContext<D>& c) {
+        const auto rho = c[density];
+        const auto p = c[pressure];
+        const auto k = c[kind];
+        for_each_block(rho.size(), [&](std::size_t b, std::size_t e) {
+          if (!fluid_only) {
+            c.eos.pressure(rho.subspan(b, e - b), p.subspan(b, e - b));
+            return;
+          }
+          for (std::size_t i = b; i < e; ++i)  // runs of fluid particles
+            if (k[i] == kFluid) {
+              std::size_t j = i;
+              while (j < e && k[j] == kFluid) ++j;
+              c.eos.pressure(rho.subspan(i, j - i), p.subspan(i, j - i));
+              i = j;
+            }
+        });
+      });
+    }
   }
   choose_frame_fields();
   order_stages();

@@ -120,7 +120,8 @@ class SimulationImpl final : public Simulation {
   std::vector<FrameField> frame_fields_;  // /output/fields
 
   std::vector<std::string> object_names_;
-  std::vector<ObjectState<D>> objects_;  // by group
+  std::vector<std::string> object_phases_;  // "water", "sediment"; "" for walls
+  std::vector<ObjectState<D>> objects_;     // by group
   std::vector<WallSurface<D>> wall_surfaces_;
   bool wall_state_claimed_ = false;
   std::string wall_state_owner_;
@@ -129,7 +130,7 @@ class SimulationImpl final : public Simulation {
   std::vector<Integrand> integrands_;  // rigid bodies' degrees of freedom
   FluidForceRequest fluid_force_;
   std::vector<ObjectLoad> object_loads_;  // fluid_force_.object_loads
-  std::string fluid_force_owner_;  // the first component that asked for it
+  std::string fluid_force_owner_;         // the first component that asked for it
   bool force_stages_set_up_ = false;
   Vec<D> domain_lo_, domain_hi_;
   std::array<bool, 6> open_faces_{};

@@ -1,6 +1,7 @@
 // Density diffusion (delta-SPH) in the continuity equation between fluid particles.
 #include <cmath>
 
+#include "flumen/error.hpp"
 #include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
 #include "flumen/registry.hpp"
@@ -22,6 +23,11 @@ class DensityDiffusion final : public Component<D> {
   explicit DensityDiffusion(const Parameters& p)
       : delta_(p.number("delta")), hydrostatic_(p.string("form") == "fourtakas") {}
   void setup(SetupContext<D>& s) override {
+    if (s.particles().provided("rest_density"))
+      throw InputError(
+          "the scene has fluids of several rest densities (a sediment phase), across which "
+          "this diffusion would smear the jump of density; use fluid.wcsph's \"delta\", "
+          "which diffuses within a phase (docs/physics/sediment.md 8.1)");
     const auto& c = s.constants();
     h_ = c.smoothing_length;
     c0_ = s.eos().reference_sound_speed();

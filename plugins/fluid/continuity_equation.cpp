@@ -1,5 +1,6 @@
 // Continuity equation for fluid particles (seed eq. 31).
 #include "fluid_components.hpp"
+#include "flumen/error.hpp"
 #include "flumen/gradient_correction.hpp"
 #include "flumen/kernel_row.hpp"
 #include "flumen/parallel.hpp"
@@ -21,6 +22,11 @@ class ContinuityEquation final : public Component<D> {
         exclude_walls_(false),
         corrected_(p.boolean("gradient_correction")) {}
   void setup(SetupContext<D>& s) override {
+    if (s.particles().provided("rest_density") && !density_ratio_)
+      throw InputError(
+          "the scene has fluids of several rest densities (a sediment phase); set \"form\": "
+          "\"volume\", which takes a neighbour by its volume m_j/rho_j "
+          "(docs/physics/sediment.md 8.1)");
     // Wall particles are neighbours in the sum for particle walls only (the boundary
     // component's decision).
     exclude_walls_ = !s.walls().particles_in_sums;

@@ -23,6 +23,11 @@ class MomentumEquation final : public Component<D> {
         exclude_walls_(false),
         corrected_(p.boolean("gradient_correction")) {}
   void setup(SetupContext<D>& s) override {
+    if (s.particles().provided("rest_density") && !symmetric_)
+      throw InputError(
+          "the scene has fluids of several rest densities (a sediment phase); set \"form\": "
+          "\"density_product\", which takes a neighbour by its volume m_j/rho_j "
+          "(docs/physics/sediment.md 8.1)");
     // Its wall-pair terms do not yet write their reaction on rigid bodies' walls.
     if (s.fluid_force().active)
       throw InputError(

@@ -39,10 +39,22 @@ class WeaklyCompressibleFluid final : public Component<D> {
     c0_ = s.eos().reference_sound_speed();
     hydro_ = hydrostatic_ ? -k.density * k.gravity[D - 1] / (c0_ * c0_) : 0.0;
     rho0c0_ = k.density * c0_;
+    inv_rho0_ = 1 / k.density;
     rho0g_ = -k.density * k.gravity[D - 1];
     exclude_walls_ = !s.walls().particles_in_sums;
     viscous_walls_ = s.walls().viscous_wall_particles;
     viscosity_ = alpha_ > 0 || beta_ > 0;
+    // Phases of several rest densities (a sediment under water): only the forms in which a
+    // neighbour enters by its volume m_j/rho_j are consistent across the interface
+    // (Colagrossi & Landrini 2003), and the diffusion acts within a phase (Fourtakas &
+    // Rogers 2016): rho_j - rho_i across it is the jump of rest density, not noise.
+    const bool phases = s.particles().provided("rest_density");
+    if (phases && (!volume_continuity_ || !density_product_ || riemann_))
+      throw InputError(
+          "the scene has fluids of several rest densities (a sediment phase); set "
+          "\"continuity_form\": \"volume\", \"momentum_form\": \"density_product\" and "
+          "\"pressure_form\": \"central\", the forms that take a neighbour by its volume "
+          "m_j/rho_j (docs/physics/sediment.md 8.1)");
     auto st = s.add_stage({.name = "weakly_compressible_fluid", .phase = Phase::rates});
     x_ = st.reads(field::position);
     u_ = st.reads(field::velocity);
@@ -52,6 +64,10 @@ class WeaklyCompressibleFluid final : public Component<D> {
     kind_ = st.reads(field::kind);
     a_ = st.accumulates(field::acceleration);
     drho_ = st.accumulates(field::density_rate);
+    if (phases) {
+      phases_ = true;
+      rest_ = st.reads(s.particles().find_scalar("rest_density"));
+    }
     if (viscosity_) {
       rate_ = s.particles().add_scalar(s.instance_field("viscous_rate"), s.component_name());
       rate_out_ = st.writes(rate_);
@@ -124,6 +140,7 @@ class WeaklyCompressibleFluid final : public Component<D> {
     const double* const m = c[m_].data();
     const double* const rho = c[rho_].data();
     const std::uint8_t* const kind = c[kind_].data();
+    const double* const rest = phases_ ? c[rest_].data() : nullptr;  // rho_k, or none
     Vec<D>* const a = c[a_].data();
     double* const drho = c[drho_].data();
     const auto& nl = c.neighbours;
@@ -144,6 +161,7 @@ class WeaklyCompressibleFluid final : public Component<D> {
     });
     const double h = h_, c0 = c0_, beta = beta_, hydro = hydro_, rho0c0 = rho0c0_, rho0g = rho0g_;
     const double eta2 = 0.01 * h * h;
+    const double inv_rho0 = inv_rho0_;
     const double diffusion_coef = 2 * delta_ * h * c0;
     const double alpha_c0 = alpha_ * c0;
     const bool exclude_walls = exclude_walls_, viscous_walls = viscous_walls_,
@@ -162,6 +180,8 @@ class WeaklyCompressibleFluid final : public Component<D> {
       const Vec<D> xi = x[i];
       const Vec<D> ui = u[i];
       const double pi = p[i], rhoi = rho[i], pi_term = p_over_rho2[i];
+      // The hydrostatic density difference of i's phase, rho_k g z_ji/c0^2.
+      [[maybe_unused]] const double hydro_i = rest ? hydro * rest[i] * inv_rho0 : hydro;
       double force[D] = {};   // sum_j m_j (pressure bracket + Pi_ij) F_ij x_ij
       double divergence = 0;  // sum_j (m_j or V_j) u_ij . x_ij F_ij
       double diffusion = 0;   // sum_j psi_ij (-F_ij r^2)/(r^2 + eta^2) V_j
@@ -223,8 +243,8 @@ class WeaklyCompressibleFluid final : public Component<D> {
             }
           }
           if constexpr (Diffusion && want_density)
-            if (!wall)
-              diffusion += (rho[j] - rhoi - hydro * xij[D - 1]) * (-f * r2) * inv * volume[j];
+            if (!wall && (!rest || rest[j] == rest[i]))
+              diffusion += (rho[j] - rhoi - hydro_i * xij[D - 1]) * (-f * r2) * inv * volume[j];
         }
         if constexpr (want_force) {
           const double scale = mj * coef * f;
@@ -254,8 +274,10 @@ class WeaklyCompressibleFluid final : public Component<D> {
   bool volume_continuity_, density_product_, hydrostatic_, riemann_;
   double alpha_, beta_, delta_;
   bool exclude_walls_ = false, viscous_walls_ = true, viscosity_ = false;
-  double h_ = 0, c0_ = 0, hydro_ = 0, rho0c0_ = 0, rho0g_ = 0;
+  double h_ = 0, c0_ = 0, hydro_ = 0, rho0c0_ = 0, rho0g_ = 0, inv_rho0_ = 0;
   std::vector<double> p_over_rho2_, volume_;
+  bool phases_ = false;  // the scene has several rest densities
+  Reading<ScalarField> rest_;
   bool loads_ = false;  // the fluid force on the wall particles is asked for
   Writing<VectorField> load_;
   ScalarField rate_;
@@ -277,7 +299,8 @@ void register_weakly_compressible(Registry& registry) {
        "seed eqs. (31)-(33); Monaghan (1992); Molteni & Colagrossi (2009); Fourtakas et al. "
        "(2019); docs/physics/fluid.md 2.12",
        "D rho_i/Dt = sum_j m_j u_ij . grad_i W_ij (volume: rho_i sum_j V_j u_ij . grad_i W_ij)\n"
-       "  + 2 delta h c0 sum_j psi_ij (x_ji . grad_i W_ij)/(r_ij^2 + 0.01 h^2) V_j  (fluid j)\n"
+       "  + 2 delta h c0 sum_j psi_ij (x_ji . grad_i W_ij)/(r_ij^2 + 0.01 h^2) V_j  (fluid j; "
+       "of i's rest density when there are several)\n"
        "Du_i/Dt = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij + g\n"
        "Pi_ij = (-alpha c0 mu_ij + beta mu_ij^2)/rho_ij for u_ij . x_ij < 0, "
        "mu_ij = h u_ij . x_ij/(r_ij^2 + 0.01 h^2)\n"

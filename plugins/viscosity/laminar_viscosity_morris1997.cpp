@@ -3,6 +3,7 @@
 
 #include "flumen/error.hpp"
 #include "flumen/kernel_row.hpp"
+#include "flumen/no_slip_wall.hpp"
 #include "flumen/parallel.hpp"
 #include "viscosity.hpp"
 
@@ -54,23 +55,7 @@ class LaminarViscosityMorris1997 final : public Component<D> {
  private:
   // 2 u_w - u~_w for every wall particle (u_w where it has no fluid neighbour).
   void extrapolate(StepContext<D>& c) const {
-    const auto u = c[u_];
-    const auto kind = c[kind_];
-    const auto uw = c[uw_out_];
-    const auto& nl = c.neighbours;
-    for_each_particle(c.size(), [&](std::size_t w) {
-      if (kind[w] != kWall) return;
-      double sum_w = 0;
-      Vec<D> sum_u = Vec<D>::Zero();
-      const KernelRow kv(nl, w);
-      for (std::size_t k = nl.begin(w); k < nl.end(w); ++k) {
-        const std::uint32_t f = nl.j[k];
-        if (kind[f] != kFluid) continue;
-        sum_w += kv.w(k);
-        sum_u += kv.w(k) * u[f];
-      }
-      uw[w] = sum_w > 0 ? Vec<D>(2 * u[w] - sum_u / sum_w) : Vec<D>(u[w]);
-    });
+    no_slip_wall_velocity<D>(c.neighbours, c[kind_], c[u_], c[uw_out_]);
   }
   void run(StepContext<D>& c) const {
     const auto x = c[x_];

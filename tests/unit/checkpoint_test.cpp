@@ -39,6 +39,28 @@ void expect_same_frames(const test::TempDir& a, const test::TempDir& b) {
                                                            fs::directory_iterator{})));
 }
 
+// Runs `scene` (flumen run arguments, two threads) to its end, and again killed (SIGKILL)
+// after its first checkpoint and resumed; expects the same state hash, component figures
+// and rows of the probe files `probes`. Returns the uninterrupted run's summary.
+nlohmann::json expect_resumed_as_uninterrupted(const std::string& scene,
+                                               const std::vector<std::string>& probes) {
+  test::TempDir full, cut;
+  EXPECT_EQ(run_flumen("run " + scene + " --out " + full.path().string()).exit_code, 0);
+  const int killed = test::run_then_signal(
+      "run " + scene + " --out " + cut.path().string() + " --checkpoint-interval 0.1",
+      cut.file("checkpoint.bin"), 9, 0.4);
+  EXPECT_EQ(killed, 128 + 9) << "the run ended before the kill";
+  const auto r = run_flumen("resume " + cut.path().string() + " --threads 2 --log-level warn");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(summary(cut)["state_hash"], summary(full)["state_hash"]);
+  EXPECT_EQ(summary(cut)["component_figures"], summary(full)["component_figures"]);
+  for (const auto& probe : probes)
+    EXPECT_EQ(test::read_text(cut.file("probes/" + probe)),
+              test::read_text(full.file("probes/" + probe)))
+        << probe;
+  return summary(full);
+}
+
 // SIGKILL mid-run, after at least one checkpoint, then `flumen resume`: the same state
 // hash as the run that was never stopped, the same probe rows (none missing or twice) and
 // the same frames; for one and for two threads, and with the neighbour list that
@@ -129,21 +151,21 @@ TEST(Checkpoint, KilledAndResumedSinkingBodyEndsAsTheUninterruptedRun) {
   const std::string scene = std::string(FLUMEN_SOURCE_DIR) + "/configs/sinking_box2d.json" +
                             " --set discretisation.spacing=0.02 --set run.end_time=1.0" +
                             " --set output.frame_interval=0 --log-level warn --threads 2";
-  test::TempDir full, cut;
-  ASSERT_EQ(run_flumen("run " + scene + " --out " + full.path().string()).exit_code, 0);
-  const int killed = test::run_then_signal(
-      "run " + scene + " --out " + cut.path().string() + " --checkpoint-interval 0.1",
-      cut.file("checkpoint.bin"), 9, 0.4);
-  ASSERT_EQ(killed, 128 + 9) << "the run ended before the kill";
-  const auto r = run_flumen("resume " + cut.path().string() + " --threads 2 --log-level warn");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(summary(cut)["state_hash"], summary(full)["state_hash"]);
-  EXPECT_EQ(summary(cut)["component_figures"], summary(full)["component_figures"]);
-  EXPECT_GT(summary(full)["component_figures"]["body.rigid"]["max_contact_overlap_m"].get<double>(),
-            0)
+  const auto full = expect_resumed_as_uninterrupted(scene, {"body_box.csv"});
+  EXPECT_GT(full["component_figures"]["body.rigid"]["max_contact_overlap_m"].get<double>(), 0)
       << "the box did not reach the bed in the run";
-  EXPECT_EQ(test::read_text(cut.file("probes/body_box.csv")),
-            test::read_text(full.file("probes/body_box.csv")));
+}
+
+// The sediment phase (issue 16): the regime of each particle is a field, the eroded and
+// released counts and the probe's clock the component's state; killed and resumed, the
+// flushing run ends as the one never stopped, with the same probe rows and outflow.
+TEST(Checkpoint, KilledAndResumedFlushingEndsAsTheUninterruptedRun) {
+  const std::string scene = std::string(FLUMEN_SOURCE_DIR) + "/configs/flushing2d.json" +
+                            " --set run.end_time=1.0 --set output.frame_interval=0" +
+                            " --log-level warn --threads 2";
+  const auto full = expect_resumed_as_uninterrupted(scene, {"sediment.csv", "outflow.csv"});
+  EXPECT_GT(full["component_figures"]["sediment.mohr_coulomb"]["eroded_particles"].get<double>(), 0)
+      << "nothing was eroded in the run";
 }
 
 // SIGINT and SIGTERM stop at the end of the step: a checkpoint, summary.json with status

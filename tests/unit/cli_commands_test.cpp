@@ -63,7 +63,10 @@ TEST(CliCommands, PlanListsExactlyTheNamedComponentsInOrder) {
   for (const char* absent :
        {"libflumen_corrections.so", "libflumen_initial.so", "concentration_gradient",
         "position_divergence", "viscous_wall_velocity", "correction.shifting",
-        "gradient_correction_x", "correction.kernel_gradient"})
+        "gradient_correction_x", "correction.kernel_gradient",
+        // The sediment phase (issue 16): a water-only scene loads none of it and has one
+        // rest density (no column of them).
+        "libflumen_sediment.so", "sediment.regime", "sediment_viscosity", "rest_density"})
     EXPECT_EQ(r.output.find(absent), std::string::npos) << absent;
   const auto r3 = run_flumen(
       "plan " + kScene +

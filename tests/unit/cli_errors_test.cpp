@@ -175,6 +175,27 @@ TEST(CliErrors, RejectedSceneLeavesEarlierResultsIntact) {
 // The non-finite state / too large time step case is in the stability suite
 // (Stability.TooLargeFixedTimeStepStopsWithTheGuardsMessage), which also decodes the frames.
 
+// The sediment phase (issue 16): a sediment object needs the component that moves it, the
+// component needs a sediment object heavier than water, and the fluid's forms must be
+// those that take a neighbour by its volume.
+TEST(CliErrors, SedimentWithoutItsPrerequisitesIsRefused) {
+  const std::string scene = std::string(FLUMEN_SOURCE_DIR) + "/configs/sediment_bed2d.json";
+  expect_error(run_flumen("plan " + scene + " --set components.1.enabled=false"),
+               scene +
+                   ":/geometry/0/phase: 'bed' is a sediment, which needs a component of kind "
+                   "sediment to move it");
+  expect_error(run_flumen("plan " + scene + " --set geometry.0.phase=water"),
+               scene + ":/components/1: no geometry object has \"phase\": \"sediment\"");
+  expect_error(run_flumen("plan " + scene + " --set geometry.0.density=0"),
+               scene + ":/components/1: the sediment objects have the water's density");
+  expect_error(run_flumen("plan " + scene + " --set components.0.momentum_form=density_squared"),
+               scene + ":/components/0: the scene has fluids of several rest densities");
+  expect_error(run_flumen("plan " + scene + " --set geometry.0.phase=sand"),
+               scene + ":/geometry/0/phase");
+  expect_error(run_flumen("plan " + scene + " --set components.1.friction_angle=75"),
+               scene + ":/components/1/friction_angle");
+}
+
 }  // namespace
 }  // namespace flumen
 

@@ -268,10 +268,10 @@ struct ObjectLoad {
 };
 
 // The force of the fluid on the rigid bodies, asked for by them
-// (docs/physics/coupling.md 7.1). `field` holds, on each wall particle, the sum over its fluid neighbours of the
-// exact reaction of the pair terms those fluid particles feel from it (the particle wall
-// methods, and repulsive walls). A wall method with no per-particle wall force (ghost and
-// semi-analytic walls) adds the resultant on each object in `objects` to `object_loads`
+// (docs/physics/coupling.md 7.1). `field` holds, on each wall particle, the sum over its fluid
+// neighbours of the exact reaction of the pair terms those fluid particles feel from it (the
+// particle wall methods, and repulsive walls). A wall method with no per-particle wall force (ghost
+// and semi-analytic walls) adds the resultant on each object in `objects` to `object_loads`
 // (indexed by the object's group) instead. The core sets both to zero at the start of
 // the rates phase; each force stage adds its share (declaring accumulates(field, kWall)
 // for its place in the order, writing object_loads only after its parallel loop, in
@@ -281,7 +281,7 @@ struct FluidForceRequest {
   bool active = false;
   VectorField field{};
   std::vector<std::string> writers;
-  std::vector<std::uint32_t> objects;  // groups of the objects whose load is asked
+  std::vector<std::uint32_t> objects;               // groups of the objects whose load is asked
   std::vector<ObjectLoad>* object_loads = nullptr;  // by group; owned by the core
 };
 
@@ -353,6 +353,10 @@ class SetupContext {
   // Index of the named geometry object (the `group` of its particles); throws an
   // InputError listing the names when there is none.
   virtual std::uint32_t object_index(const std::string& name) const = 0;
+  // The "phase" of geometry object `group`: "water" or "sediment" for a fluid object,
+  // "" for a wall. A scene with fluid objects of several rest densities has the scalar
+  // field "rest_density" (rho_k, kg/m^3; the core's), and particles of mass rho_k dp^d.
+  virtual const std::string& object_phase(std::uint32_t group) const = 0;
   // Declares that this component sets the density and pressure of wall particles:
   // the core's equation-of-state stage then covers fluid particles only.
   virtual void claim_wall_state() = 0;

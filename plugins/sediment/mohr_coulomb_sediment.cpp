@@ -1,0 +1,503 @@
+// The sediment phase: a saturated mixture with a Mohr-Coulomb yield stress, a
+// regularised Bingham-like viscosity, a rigid regime held fixed, and erosion at the bed
+// surface by the Shields-van Rijn criterion (docs/physics/sediment.md; Manenti et al. 2012).
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <Eigen/LU>
+
+#include "flumen/component.hpp"
+#include "flumen/error.hpp"
+#include "flumen/kernel_row.hpp"
+#include "flumen/no_slip_wall.hpp"
+#include "flumen/parallel.hpp"
+#include "flumen/registry.hpp"
+#include "flumen/sample_clock.hpp"
+#include "sediment_model.hpp"
+
+namespace flumen::sediment {
+namespace {
+
+// The regime of each particle, as the field sediment.regime holds it.
+constexpr double kWater = 0, kMobile = 1, kFixed = 2;
+
+// Per evaluation: (1, state phase) the bed surface of each lattice column, the effective
+// pressure, the strain rate (corrected gradient) and the viscosity of every sediment
+// particle; (2, rates) the Morris viscous term of every pair with a sediment particle, mu
+// the harmonic mean; (3, coupling) the regime: a fixed particle is released when it is
+// eroded (or yields, with release "yield"), a mobile one in the rigid regime on the bed is
+// fixed, and fixed particles get u = a = 0. See docs/physics/sediment.md 8.2-8.5 for each
+// rule and its source.
+template <int D>
+class MohrCoulombSediment final : public Component<D> {
+ public:
+  using Matrix = Eigen::Matrix<double, D, D>;
+
+  explicit MohrCoulombSediment(const Parameters& p)
+      : tan_phi_(std::tan(p.number("friction_angle") * std::numbers::pi / 180)),
+        friction_angle_(p.number("friction_angle") * std::numbers::pi / 180),
+        cohesion_(p.number("cohesion")),
+        d50_(p.number("d50")),
+        porosity_(p.number("porosity")),
+        mu_max_(p.number("viscosity_limit")),
+        mu_water_(p.number("water_viscosity")),
+        rest_speed_(p.number("rest_speed")),
+        erosion_(p.string("erosion") == "shields_van_rijn"),
+        pore_pressure_(p.string("pore_pressure") == "hydrostatic"),
+        harmonic_(p.string("viscosity_mean") == "harmonic"),
+        yield_release_(p.string("release") == "yield"),
+        probe_name_(p.string("probe")) {
+    clock_.interval = p.number("probe_interval");
+  }
+
+  void setup(SetupContext<D>& s) override {
+    auto& P = s.particles();
+    const auto& k = s.constants();
+    rho_w_ = k.density;
+    h_ = k.smoothing_length;
+    dp_ = k.spacing;
+    g_ = std::abs(k.gravity[D - 1]);
+    gravity_ = k.template gravity_vector<D>();
+    in_sums_ = s.walls().particles_in_sums;
+    viscous_walls_ = in_sums_ && s.walls().viscous_wall_particles;
+    // Which objects are sediment, and their mixture density.
+    const std::size_t objects = s.objects().size();
+    sediment_group_.assign(objects, 0);
+    bool any = false;
+    for (std::uint32_t g = 0; g < objects; ++g)
+      if (s.object_phase(g) == "sediment") sediment_group_[g] = 1, any = true;
+    if (!any)
+      throw InputError(
+          "no geometry object has \"phase\": \"sediment\"; give the sediment's fluid object "
+          "that phase (and its mixture \"density\")");
+    if (!P.provided("rest_density"))
+      throw InputError(
+          "the sediment objects have the water's density; give them the saturated mixture's, "
+          "\"density\": rho_s (1 - n) + rho_w n (kg/m^3, e.g. 1750 for sand at n = 0.55)");
+    const auto group = P.group();
+    const auto r0 = P.scalar(P.find_scalar("rest_density"));
+    rho_sat_ = 0;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (P.kind()[i] == kFluid && sediment_group_[group[i]]) {
+        if (!(r0[i] > rho_w_))
+          throw InputError("sediment object '" + std::to_string(group[i]) + "' has density " +
+                           std::to_string(r0[i]) + " kg/m^3, not above the water's " +
+                           std::to_string(rho_w_) + ": a saturated mixture is heavier");
+        rho_sat_ = std::max(rho_sat_, r0[i]);
+        initial_mass_ += P.mass()[i];
+      }
+    rho_grain_ = (rho_sat_ - porosity_ * rho_w_) / (1 - porosity_);
+    // mu_max = 0 asks for the largest limit the acoustic step allows: the viscous step
+    // 0.125 h^2 rho_w/mu_max equal to the acoustic h/c0.
+    if (!(mu_max_ > 0)) mu_max_ = 0.125 * h_ * rho_w_ * s.eos().reference_sound_speed();
+    rest_speed_ = rest_speed_ > 0 ? rest_speed_ : 0.01 * std::sqrt(std::max(g_, 1e-12) * dp_);
+
+    const std::string& owner = s.component_name();
+    regime_ = P.add_scalar(s.instance_field("sediment.regime"), owner, kWater);
+    viscosity_ = P.add_scalar(s.instance_field("sediment.viscosity"), owner, mu_water_);
+    shear_rate_ = P.add_scalar(s.instance_field("sediment.shear_rate"), owner, 0);
+    effective_ = P.add_scalar(s.instance_field("sediment.effective_pressure"), owner, 0);
+    {  // every sediment particle starts fixed; the first evaluation releases what yields
+      const auto regime = P.scalar(regime_);
+      for (std::size_t i = 0; i < P.size(); ++i)
+        regime[i] = P.kind()[i] == kFluid && sediment_group_[group[i]] ? kFixed : kWater;
+    }
+    configure_columns(k);
+    if (viscous_walls_) {
+      // No-slip at particle walls: each wall particle's velocity mirrored through the
+      // wall, 2 u_w - (Shepard mean of its fluid neighbours) (Adami et al. 2012, eq. 23),
+      // as viscosity.laminar does.
+      wall_velocity_ = P.add_vector(s.instance_field("sediment.wall_velocity"), owner);
+      auto st = s.add_stage({.name = "sediment_wall_velocity", .phase = Phase::state});
+      u_ = st.reads(field::velocity);
+      kind_ = st.reads(field::kind);
+      uw_out_ = st.writes(wall_velocity_, kWall);
+      st.run([this](StepContext<D>& c) { wall_velocity(c); });
+    }
+
+    {
+      auto st = s.add_stage({.name = "sediment_viscosity", .phase = Phase::state});
+      x_ = st.reads(field::position);
+      u_ = st.reads(field::velocity);
+      p_ = st.reads(field::pressure);
+      rho_ = st.reads(field::density);
+      m_ = st.reads(field::mass);
+      kind_ = st.reads(field::kind);
+      regime_in_ = st.reads(regime_);
+      mu_out_ = st.writes(viscosity_);
+      shear_out_ = st.writes(shear_rate_);
+      effective_out_ = st.writes(effective_);
+      if (viscous_walls_) uw_ = st.reads(wall_velocity_, kWall);
+      st.run([this](StepContext<D>& c) { viscosity(c); });
+    }
+    {
+      auto st = s.add_stage({.name = "sediment_viscous_force", .phase = Phase::rates});
+      mu_in_ = st.reads(viscosity_);
+      st.reads(regime_);
+      if (viscous_walls_) uw_ = st.reads(wall_velocity_, kWall);
+      st.reads(field::position), st.reads(field::velocity), st.reads(field::density);
+      st.reads(field::mass), st.reads(field::kind);
+      a_ = st.accumulates(field::acceleration);
+      st.run([this](StepContext<D>& c) { viscous_force(c); });
+    }
+    {
+      auto st = s.add_stage({.name = "sediment_regime", .phase = Phase::coupling});
+      regime_out_ = st.updates(regime_);
+      a_fix_ = st.updates(field::acceleration);
+      u_fix_ = st.updates(field::velocity);
+      st.reads(viscosity_), st.reads(field::position), st.reads(field::density);
+      st.reads(field::kind);
+      st.run([this](StepContext<D>& c) { regime(c); });
+    }
+    // The explicit viscous step, dt <= 0.125 h^2 rho/mu over the mobile sediment
+    // (Morris et al. 1997, eq. 38); fixed particles are not integrated.
+    s.add_time_step_limit("viscous", [this](const ParticleStore<D>& P) {
+      const auto mu = P.scalar(viscosity_);
+      const auto rho = P.density();
+      const auto regime = P.scalar(regime_);
+      const double nu = reduce_max(P.size(), 0.0, [&](std::size_t i) {
+        return regime[i] == kMobile ? mu[i] / rho[i] : 0.0;
+      });
+      return nu > 0 ? 0.125 * h_ * h_ / nu : INFINITY;
+    });
+    if (!probe_name_.empty()) {
+      probe_ = s.add_probe_output(
+          probe_name_, {"fixed_mass", "mobile_mass", "flushed_mass", "flushed_volume", "eroded"});
+      auto st = s.add_stage({.name = "sediment_probe", .phase = Phase::observe});
+      st.reads(regime_), st.reads(field::mass), st.reads(field::kind);
+      st.run([this](StepContext<D>& c) {
+        if (!clock_.due(c.time)) return;
+        const auto [fixed, mobile] = masses(c);
+        const double flushed = initial_mass_ - fixed - mobile;
+        const double row[] = {fixed, mobile, flushed, flushed / rho_sat_, double(eroded_)};
+        c.write_probe(probe_, row);
+      });
+    }
+    s.add_summary_figure("eroded_particles", [this] { return double(eroded_); });
+    s.add_summary_figure("released_particles", [this] { return double(released_); });
+  }
+
+  void save_state(ComponentState& state) const override {
+    clock_.save(state, "next_sample");
+    state.put("eroded", double(eroded_));
+    state.put("released", double(released_));
+  }
+  void restore_state(const ComponentState& state) override {
+    clock_.restore(state, "next_sample");
+    eroded_ = state.integer("eroded");
+    released_ = state.integer("released");
+  }
+
+ private:
+  // Bins of width dp across the up axis, over the domain box: the bed surface of each.
+  void configure_columns(const SceneConstants& k) {
+    columns_ = 1;
+    for (int d = 0; d + 1 < D; ++d) {
+      lo_[d] = k.domain_min[d];
+      count_[d] = std::max<long>(1, std::lround(std::ceil((k.domain_max[d] - lo_[d]) / dp_)) + 1);
+      columns_ *= count_[d];
+    }
+    top_.assign(columns_, -1);
+  }
+  long column_of(const Vec<D>& x) const {
+    long c = 0;
+    for (int d = D - 2; d >= 0; --d) {
+      const long b = std::clamp<long>(long(std::floor((x[d] - lo_[d]) / dp_)), 0, count_[d] - 1);
+      c = c * count_[d] + b;
+    }
+    return c;
+  }
+  void wall_velocity(StepContext<D>& c) const {
+    no_slip_wall_velocity<D>(c.neighbours, c[kind_], c[u_], c[uw_out_]);
+  }
+
+  // Stage 1: bed surface per column, pore and effective pressure, strain rate, viscosity.
+  void viscosity(StepContext<D>& c) {
+    const auto x = c[x_];
+    const auto u = c[u_];
+    const auto p = c[p_];
+    const auto rho = c[rho_];
+    const auto m = c[m_];
+    const auto kind = c[kind_];
+    const auto regime = c[regime_in_];
+    const auto mu = c[mu_out_];
+    const auto shear = c[shear_out_];
+    const auto effective = c[effective_out_];
+    const auto uw = viscous_walls_ ? c[uw_] : std::span<const Vec<D>>();
+    const std::size_t n = c.size();
+    // The bed surface: the highest sediment particle of each column (one thread, in
+    // particle order: the same for any thread count).
+    std::fill(top_.begin(), top_.end(), -1);
+    column_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (kind[i] != kFluid || regime[i] == kWater) continue;
+      const long col = column_of(x[i]);
+      column_[i] = col;
+      if (top_[col] < 0 || x[i][D - 1] > x[top_[col]][D - 1]) top_[col] = long(i);
+    }
+    const auto& nl = c.neighbours;
+    for_each_particle(n, [&](std::size_t i) {
+      if (kind[i] != kFluid || regime[i] == kWater) {
+        mu[i] = mu_water_, shear[i] = 0, effective[i] = 0;
+        return;
+      }
+      // Pore pressure hydrostatic from the bed surface above (SPHERA doc eq. 4.30): the
+      // surface dp/2 above the column's top particle, whose pressure is the water's there
+      // plus its own half cell of mixture.
+      const long top = top_[column_[i]];
+      double pore = 0;
+      if (pore_pressure_)
+        pore = p[top] - rho[top] * g_ * 0.5 * dp_ +
+               rho_w_ * g_ * (x[top][D - 1] + 0.5 * dp_ - x[i][D - 1]);
+      effective[i] = std::max(p[i] - pore, 0.0);
+      // Velocity gradient with the corrected gradient (Bonet & Lok 1999): B = G A^-1,
+      // A = sum_j V_j (x_j - x_i) (x) grad_i W_ij, G = sum_j V_j (u_j - u_i) (x) grad_i W_ij,
+      // wall particles at their no-slip velocity (without them the one-sided A is near
+      // singular at the wall and the shear rate there came out 30 % lower still); where A
+      // is near singular (few neighbours), B = G.
+      Matrix A = Matrix::Zero(), G = Matrix::Zero();
+      const KernelRow kv(nl, i);
+      for (std::size_t q = nl.begin(i); q < nl.end(i); ++q) {
+        const std::uint32_t j = nl.j[q];
+        if (kind[j] != kFluid && !in_sums_) continue;
+        const Vec<D> xij = nl.displacement(x, i, q);
+        const Vec<D> grad = kv.f(q) * xij;
+        const double vj = m[j] / rho[j];
+        const Vec<D> uj = kind[j] != kFluid && viscous_walls_ ? uw[j] : u[j];
+        A.noalias() -= vj * xij * grad.transpose();
+        G.noalias() += vj * (uj - u[i]) * grad.transpose();
+      }
+      const Matrix B = A.determinant() > 0.25 ? Matrix(G * A.inverse()) : G;
+      const Matrix e = 0.5 * (B + B.transpose());
+      shear[i] = std::sqrt(2 * e.squaredNorm());  // 2 sqrt(I2), I2 = e:e/2
+      const double tau = yield_stress(cohesion_, friction_angle_, p[i], pore);
+      mu[i] = mixture_viscosity(tau, shear[i], mu_water_, mu_max_).viscosity;
+    });
+  }
+
+  // Stage 2: Du_i/Dt += sum_j m_j 2 mu_ij F_ij r^2 / (rho_i rho_j (r^2 + 0.01 h^2)) u_ij
+  // (Morris, Fox & Zhu 1997, eq. 8, with mu_i + mu_j -> 2 mu_ij, mu_ij = 2 mu_i mu_j/(mu_i +
+  // mu_j)) for each pair with a sediment particle; water pairs are the scene's viscosity's.
+  void viscous_force(StepContext<D>& c) {
+    const auto x = c[x_];
+    const auto u = c[u_];
+    const auto rho = c[rho_];
+    const auto m = c[m_];
+    const auto kind = c[kind_];
+    const auto regime = c[regime_in_];
+    const auto mu = c[mu_in_];
+    const auto a = c[a_];
+    const auto uw = viscous_walls_ ? c[uw_] : std::span<const Vec<D>>();
+    const auto& nl = c.neighbours;
+    const double eta2 = 0.01 * h_ * h_;
+    viscous_.resize(c.size());
+    for_each_particle(c.size(), [&](std::size_t i) {
+      viscous_[i].setZero();
+      if (kind[i] != kFluid) return;
+      const bool sed_i = regime[i] != kWater;
+      Vec<D> sum = Vec<D>::Zero();
+      const KernelRow kv(nl, i);
+      for (std::size_t q = nl.begin(i); q < nl.end(i); ++q) {
+        const std::uint32_t j = nl.j[q];
+        const bool wall = kind[j] != kFluid;
+        double mu_j;
+        if (wall) {
+          if (!sed_i || !viscous_walls_) continue;
+          mu_j = mu[i];  // no-slip at the wall's velocity, with the particle's viscosity
+        } else {
+          if (!sed_i && regime[j] == kWater) continue;
+          mu_j = mu[j];
+        }
+        const double mij = harmonic_ ? 2 * mu[i] * mu_j / (mu[i] + mu_j) : 0.5 * (mu[i] + mu_j);
+        const Vec<D> xij = nl.displacement(x, i, q);
+        const double r2 = xij.squaredNorm();
+        const Vec<D> uj = wall ? uw[j] : u[j];
+        sum += (m[j] * 2 * mij * kv.f(q) * r2 / (rho[i] * rho[j] * (r2 + eta2))) * (u[i] - uj);
+      }
+      viscous_[i] = sum;
+      a[i] += sum;
+    });
+  }
+
+  // Stage 3: the regime (docs/physics/sediment.md 8.5). A fixed particle at the wetted bed
+  // surface is eroded when theta >= theta_c(Re*); with release "yield" a fixed particle is
+  // also freed when its acceleration as a free particle exceeds the friction its
+  // effective support can give, |a_i| > tan(phi) |a_p,i + (rho_w/rho_i) g| (a_p the
+  // pressure part, a_i - g - viscous), or, away from the water, when mu < mu_max. A mobile
+  // particle in the rigid regime (mu = mu_max) is fixed again: resting on the bed
+  // (release "erosion"), or slower than rest_speed and not sliding ("yield").
+  // Fixed particles get u = a = 0.
+  void regime(StepContext<D>& c) {
+    const auto x = c[x_];
+    const auto rho = c[rho_];
+    const auto kind = c[kind_];
+    const auto mu = c[mu_in_];
+    const auto regime = c[regime_out_];
+    const auto a = c[a_fix_];
+    const auto u = c[u_fix_];
+    const auto& nl = c.neighbours;
+    const double nu = mu_water_ / rho_w_;
+    const double roughness = 3 * d50_;
+    long eroded = 0, released = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {  // serial: counts, same for any thread count
+      if (kind[i] != kFluid || regime[i] == kWater) continue;
+      const Vec<D> pressure_part = a[i] - gravity_ - viscous_[i];
+      const double support =
+          tan_phi_ * (pressure_part + (pore_pressure_ ? rho_w_ / rho[i] : 0.0) * gravity_).norm();
+      const bool slides = a[i].norm() > support;
+      const bool rigid = mu[i] >= mu_max_ * (1 - 1e-12);
+      if (regime[i] == kFixed) {
+        bool release = yield_release_ && slides;
+        const bool surface = top_[column_[i]] == long(i);
+        // The wetted bed surface: the nearest water particle above, its speed and height.
+        double nearest = INFINITY, speed = 0, height = 0;
+        if (erosion_ && surface)
+          for (std::size_t q = nl.begin(i); q < nl.end(i); ++q) {
+            const std::uint32_t j = nl.j[q];
+            if (kind[j] != kFluid || regime[j] != kWater) continue;
+            const Vec<D> xji = -nl.displacement(x, i, q);
+            if (xji[D - 1] <= 0 || xji.squaredNorm() >= nearest) continue;
+            nearest = xji.squaredNorm();
+            speed = u[j].norm();
+            height = std::max(xji[D - 1] - 0.5 * dp_, 0.25 * dp_);
+          }
+        if (std::isfinite(nearest)) {
+          const double ustar = friction_velocity(speed, height, nu, roughness);
+          const double theta = shields_number(ustar, rho_grain_, rho_w_, d50_, g_);
+          if (!release && theta >= critical_shields_van_rijn(roughness * ustar / nu)) {
+            release = true;
+            ++eroded;
+          }
+        } else if (yield_release_ && !rigid) {
+          release = true;
+        }
+        if (release) {
+          regime[i] = kMobile;
+          ++released;
+        }
+      } else if (yield_release_) {
+        if (rigid && !slides && u[i].norm() < rest_speed_) regime[i] = kFixed;
+      } else if (rigid && rests_on_bed(c, i)) {
+        regime[i] = kFixed;  // deposited: in the rigid regime on the fixed bed or a wall
+      }
+      if (regime[i] == kFixed) a[i].setZero(), u[i].setZero();
+    }
+    eroded_ += eroded;
+    released_ += released;
+  }
+
+  // True when a fixed sediment particle or a wall particle lies within 1.5 dp of i and
+  // lower than it by dp/2 or more: i rests on the bed.
+  bool rests_on_bed(const StepContext<D>& c, std::size_t i) const {
+    const auto x = c[x_];
+    const auto kind = c[kind_];
+    const auto regime = c[regime_out_];
+    const auto& nl = c.neighbours;
+    for (std::size_t q = nl.begin(i); q < nl.end(i); ++q) {
+      const std::uint32_t j = nl.j[q];
+      if (kind[j] == kFluid && regime[j] != kFixed) continue;
+      const Vec<D> xij = nl.displacement(x, i, q);
+      if (xij[D - 1] >= 0.5 * dp_ && xij.squaredNorm() <= 2.25 * dp_ * dp_) return true;
+    }
+    return false;
+  }
+
+  std::pair<double, double> masses(const StepContext<D>& c) const {
+    const auto regime = c[regime_in_];
+    const auto m = c[m_];
+    const auto kind = c[kind_];
+    double fixed = 0, mobile = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (kind[i] != kFluid) continue;
+      if (regime[i] == kFixed) fixed += m[i];
+      if (regime[i] == kMobile) mobile += m[i];
+    }
+    return {fixed, mobile};
+  }
+
+  double tan_phi_, friction_angle_, cohesion_, d50_, porosity_, mu_max_, mu_water_, rest_speed_;
+  bool erosion_, pore_pressure_, harmonic_, yield_release_;
+  std::string probe_name_;
+  SampleClock clock_;
+  int probe_ = -1;
+  double rho_w_ = 1000, rho_sat_ = 0, rho_grain_ = 0, h_ = 0, dp_ = 0, g_ = 0;
+  double initial_mass_ = 0;
+  Vec<D> gravity_ = Vec<D>::Zero();
+  bool in_sums_ = true, viscous_walls_ = true;
+  std::vector<char> sediment_group_;
+  long eroded_ = 0, released_ = 0;
+  // The lattice columns across the up axis and the top sediment particle of each.
+  std::array<double, 2> lo_{0, 0};
+  std::array<long, 2> count_{1, 1};
+  long columns_ = 1;
+  std::vector<long> top_, column_;
+  std::vector<Vec<D>> viscous_;  // the viscous part of each particle's acceleration
+  ScalarField regime_, viscosity_, shear_rate_, effective_;
+  VectorField wall_velocity_;
+  Reading<VectorField> uw_;
+  Writing<VectorField> uw_out_;
+  Reading<VectorField> x_, u_;
+  Reading<ScalarField> p_, rho_, m_, regime_in_, mu_in_;
+  Reading<KindColumn> kind_;
+  Writing<ScalarField> mu_out_, shear_out_, effective_out_, regime_out_;
+  Writing<VectorField> a_, a_fix_, u_fix_;
+};
+
+}  // namespace
+}  // namespace flumen::sediment
+
+FLUMEN_PLUGIN(flumen_sediment, registry) {
+  using namespace flumen;
+  registry.add_component<sediment::MohrCoulombSediment>(
+      {"sediment.mohr_coulomb",
+       "sediment",
+       "sediment phase: Mohr-Coulomb yield, Bingham-like viscosity, fixed bed, Shields erosion",
+       "Manenti et al. (2012) J. Hydraul. Eng. 138(3):272; SPHERA documentation v10 sect. 4; "
+       "van Rijn (1993); Morris et al. (1997); docs/physics/sediment.md",
+       "tau_y = c' + max(p - p_w, 0) tan(phi), p_w = p_top + rho_w g (z_top - z)\n"
+       "mu = min(mu_max, tau_y/(|gamma| + 1e-6) + mu_w), |gamma| = sqrt(2 e:e), e from the "
+       "corrected gradient of u\n"
+       "Du_i/Dt += sum_j m_j 2 mu_ij F_ij r^2/(rho_i rho_j (r^2 + 0.01 h^2)) u_ij, mu_ij = 2 mu_i "
+       "mu_j/(mu_i + mu_j)\n"
+       "fixed (u = a = 0) from t = 0; release erosion: freed at the wetted bed surface when theta "
+       "= "
+       "rho_w u*^2/(g (rho_s - rho_w) d50) >= theta_c(Re*) (van Rijn), deposited when mu = mu_max "
+       "on the bed; release yield: also freed when |a_i| > tan(phi) |a_p,i + (rho_w/rho_i) g| or "
+       "mu < mu_max\n"
+       "dt <= 0.125 h^2 rho/mu over the mobile sediment",
+       {number("friction_angle", 30, "deg", "internal friction angle phi", 0, 60),
+        number("cohesion", 0, "Pa", "effective cohesion c' (0 for sand)", 0, 1e7),
+        number("d50", 1e-3, "m", "median grain diameter (erosion; k_s = 3 d50)", 1e-6, 1),
+        number("porosity", 0.4, "-",
+               "porosity n: the grains' density is (rho_sat - n rho_w)/(1 - n)", 0, 0.95),
+        number("viscosity_limit", 0, "Pa s",
+               "limiting viscosity mu_max of the rigid regime; 0: h rho_w c0/8, the largest "
+               "whose viscous step 0.125 h^2 rho/mu_max is not below h/c0",
+               0, 1e9),
+        number("water_viscosity", 1e-3, "Pa s", "dynamic viscosity of the water mu_w", 0, 1e3),
+        number("rest_speed", 0, "m/s",
+               "speed below which a mobile particle in the rigid regime is fixed; 0: 0.01 "
+               "sqrt(g dp)",
+               0, 1e3),
+        choice("erosion", "shields_van_rijn", {"shields_van_rijn", "none"},
+               "shields_van_rijn: the wetted bed surface is eroded when theta >= theta_c; none: "
+               "it yields by its viscosity like the rest"),
+        choice("pore_pressure", "hydrostatic", {"hydrostatic", "none"},
+               "hydrostatic: p_w from the bed surface (saturated, submerged sediment); none: dry "
+               "material, p' = p"),
+        choice("release", "erosion", {"erosion", "yield"},
+               "what moves a fixed particle: erosion, only the erosion criterion at the wetted "
+               "bed surface (SPHERA's fixed bed; a mobile particle in the rigid regime resting "
+               "on the bed is deposited); yield, also the slide test and mu < mu_max away from "
+               "the water (a bed without water, a Bingham plastic; experimental)"),
+        choice("viscosity_mean", "harmonic", {"harmonic", "arithmetic"},
+               "mean viscosity of a pair: harmonic 2 mu_i mu_j/(mu_i + mu_j) (the smaller "
+               "governs: water over sediment, a mobile layer over the fixed bed) or arithmetic "
+               "(mu_i + mu_j)/2 (Morris et al. 1997)"),
+        text("probe", "",
+             "name of a probe file probes/<name>.csv of the fixed, mobile and flushed mass (kg, "
+             "per metre in 2D), the flushed volume (m^3) and the eroded count; \"\": none"),
+        number("probe_interval", 0.01, "s", "time between probe rows (0: every step)", 0, 1e6)}});
+}
