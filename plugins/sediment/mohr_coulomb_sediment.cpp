@@ -6,6 +6,7 @@
 #include <numbers>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include "flumen/component.hpp"
@@ -48,6 +49,7 @@ class MohrCoulombSediment final : public Component<D> {
         pore_pressure_(p.string("pore_pressure") == "hydrostatic"),
         harmonic_(p.string("viscosity_mean") == "harmonic"),
         yield_release_(p.string("release") == "yield"),
+        avalanche_(p.boolean("avalanche")),
         probe_name_(p.string("probe")) {
     clock_.interval = p.number("probe_interval");
   }
@@ -177,17 +179,21 @@ class MohrCoulombSediment final : public Component<D> {
     }
     s.add_summary_figure("eroded_particles", [this] { return double(eroded_); });
     s.add_summary_figure("released_particles", [this] { return double(released_); });
+    if (avalanche_)
+      s.add_summary_figure("avalanched_particles", [this] { return double(avalanched_); });
   }
 
   void save_state(ComponentState& state) const override {
     clock_.save(state, "next_sample");
     state.put("eroded", double(eroded_));
     state.put("released", double(released_));
+    state.put("avalanched", double(avalanched_));
   }
   void restore_state(const ComponentState& state) override {
     clock_.restore(state, "next_sample");
     eroded_ = state.integer("eroded");
     released_ = state.integer("released");
+    avalanched_ = state.integer("avalanched");
   }
 
  private:
@@ -208,6 +214,33 @@ class MohrCoulombSediment final : public Component<D> {
       c = c * count_[d] + b;
     }
     return c;
+  }
+  // The slope |grad z_top| of the bed surface at column `col`: the least-squares plane
+  // (line in 2D) through the tops of the columns within 3 of it. On a lattice the tops
+  // step by dp; the fit over 7 columns reads the slope of the staircase, not of a step.
+  double bed_slope(long col, std::span<const Vec<D>> x) const {
+    constexpr int w = 3;
+    constexpr int n = D;  // unknowns: the height and the D - 1 slopes
+    Eigen::Matrix<double, n, n> M = Eigen::Matrix<double, n, n>::Zero();
+    Eigen::Matrix<double, n, 1> r = Eigen::Matrix<double, n, 1>::Zero();
+    const long b0 = col % count_[0], b1 = col / count_[0];
+    for (int k1 = (D == 3 ? -w : 0); k1 <= (D == 3 ? w : 0); ++k1)
+      for (int k0 = -w; k0 <= w; ++k0) {
+        const long c0 = b0 + k0, c1 = b1 + k1;
+        if (c0 < 0 || c0 >= count_[0] || c1 < 0 || c1 >= count_[1]) continue;
+        const long t = top_[c0 + count_[0] * c1];
+        if (t < 0) continue;
+        Eigen::Matrix<double, n, 1> phi;
+        phi[0] = 1;
+        phi[1] = k0 * dp_;
+        if constexpr (D == 3) phi[2] = k1 * dp_;
+        M += phi * phi.transpose();
+        r += phi * x[t][D - 1];
+      }
+    if (M(1, 1) < 8 * dp_ * dp_ || std::abs(M.determinant()) < 1e-12 * std::pow(dp_, 2 * (n - 1)))
+      return 0;  // too few columns to fit
+    const Eigen::Matrix<double, n, 1> fit = M.ldlt().solve(r);
+    return fit.tail(n - 1).norm();
   }
   void wall_velocity(StepContext<D>& c) const {
     no_slip_wall_velocity<D>(c.neighbours, c[kind_], c[u_], c[uw_out_]);
@@ -340,7 +373,7 @@ class MohrCoulombSediment final : public Component<D> {
     const auto& nl = c.neighbours;
     const double nu = mu_water_ / rho_w_;
     const double roughness = 3 * d50_;
-    long eroded = 0, released = 0;
+    long eroded = 0, released = 0, avalanched = 0;
     for (std::size_t i = 0; i < c.size(); ++i) {  // serial: counts, same for any thread count
       if (kind[i] != kFluid || regime[i] == kWater) continue;
       const Vec<D> pressure_part = a[i] - gravity_ - viscous_[i];
@@ -351,6 +384,12 @@ class MohrCoulombSediment final : public Component<D> {
       if (regime[i] == kFixed) {
         bool release = yield_release_ && slides;
         const bool surface = top_[column_[i]] == long(i);
+        // The angle of repose: the top of a column on a face steeper than phi slides off
+        // (Mohr-Coulomb's infinite slope of cohesionless material, beta > phi).
+        if (!release && avalanche_ && surface && bed_slope(column_[i], x) > tan_phi_) {
+          release = true;
+          ++avalanched;
+        }
         // The wetted bed surface: the nearest water particle above, its speed and height.
         double nearest = INFINITY, speed = 0, height = 0;
         if (erosion_ && surface)
@@ -379,13 +418,15 @@ class MohrCoulombSediment final : public Component<D> {
         }
       } else if (yield_release_) {
         if (rigid && !slides && u[i].norm() < rest_speed_) regime[i] = kFixed;
-      } else if (rigid && rests_on_bed(c, i)) {
-        regime[i] = kFixed;  // deposited: in the rigid regime on the fixed bed or a wall
-      }
+      } else if (rigid && rests_on_bed(c, i) &&
+                 !(avalanche_ && bed_slope(column_[i], x) > tan_phi_)) {
+        regime[i] = kFixed;  // deposited: in the rigid regime on the fixed bed or a wall,
+      }                      // where the bed is not steeper than phi
       if (regime[i] == kFixed) a[i].setZero(), u[i].setZero();
     }
     eroded_ += eroded;
     released_ += released;
+    avalanched_ += avalanched;
   }
 
   // True when a fixed sediment particle or a wall particle lies within 1.5 dp of i and
@@ -418,7 +459,7 @@ class MohrCoulombSediment final : public Component<D> {
   }
 
   double tan_phi_, friction_angle_, cohesion_, d50_, porosity_, mu_max_, mu_water_, rest_speed_;
-  bool erosion_, pore_pressure_, harmonic_, yield_release_;
+  bool erosion_, pore_pressure_, harmonic_, yield_release_, avalanche_;
   std::string probe_name_;
   SampleClock clock_;
   int probe_ = -1;
@@ -427,7 +468,7 @@ class MohrCoulombSediment final : public Component<D> {
   Vec<D> gravity_ = Vec<D>::Zero();
   bool in_sums_ = true, viscous_walls_ = true;
   std::vector<char> sediment_group_;
-  long eroded_ = 0, released_ = 0;
+  long eroded_ = 0, released_ = 0, avalanched_ = 0;
   // The lattice columns across the up axis and the top sediment particle of each.
   std::array<double, 2> lo_{0, 0};
   std::array<long, 2> count_{1, 1};
@@ -492,6 +533,9 @@ FLUMEN_PLUGIN(flumen_sediment, registry) {
                "bed surface (SPHERA's fixed bed; a mobile particle in the rigid regime resting "
                "on the bed is deposited); yield, also the slide test and mu < mu_max away from "
                "the water (a bed without water, a Bingham plastic; experimental)"),
+        boolean("avalanche", true,
+                "the top particle of a column is freed where the bed surface (a line through "
+                "the column tops within 3 dp) is steeper than phi: the angle of repose"),
         choice("viscosity_mean", "harmonic", {"harmonic", "arithmetic"},
                "mean viscosity of a pair: harmonic 2 mu_i mu_j/(mu_i + mu_j) (the smaller "
                "governs: water over sediment, a mobile layer over the fixed bed) or arithmetic "

@@ -1,11 +1,13 @@
 // The sediment phase (issue 16; docs/physics/sediment.md 8.4): the checks that must pass before
-// flushing, each against its analytic statement: Bingham plug flow between plates, and a
+// flushing, each against its analytic statement: Bingham plug flow between plates, a
 // submerged bed at rest (displacement, erosion, hydrostatic pressure with the mixture's
-// density, mass).
+// density, mass), dry slopes against the angle of repose, and the flushing scene's mass
+// and where it scours.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -114,8 +116,8 @@ TEST(Sediment, BinghamPlugFlowMatchesTheAnalyticPlugWidthAndSpeed) {
   EXPECT_NEAR(width, yp, 0.05 * yp) << "plug half-width " << width << " m, analytic " << yp;
 }
 
-// A submerged bed at rest (the shipped sediment_bed2d.json, 20 s; docs/physics/sediment.md
-// 8.4, check 1), with "release": "yield", under which a fixed particle is freed when it
+// A submerged bed at rest (the shipped sediment_bed2d.json, 20 s; check 1 of 8.4 in
+// docs/physics/sediment.md), with "release": "yield", under which a fixed particle is freed when it
 // would slide or yields (with the default, erosion, only erosion could move it): every
 // sediment particle stays within dp/2 of where it started, none is
 // eroded, the pressure below the bed surface grows with the mixture's density (the slope
@@ -160,18 +162,88 @@ TEST(Sediment, SubmergedBedStaysAtRestWithAHydrostaticMixturePressure) {
   EXPECT_NEAR(row.at("flushed_mass"), 0, 1e-12 * mass0);
 }
 
-// The flushing scene (the shipped flushing2d.json, its first 2 s; docs/physics/sediment.md 8.4,
+// The angle of a granular slope at the end of a run (degrees): a line fitted to the top of
+// the sediment in each column of width dp, over the columns between 20 and 80 % of the
+// highest one.
+double slope_angle(const ParticleSnapshot& p, double dp, double rest_density) {
+  std::map<long, double> top;
+  for (std::size_t i = 0; i < p.id.size(); ++i)
+    if (p.kind[i] == kFluid && p.mass[i] > 0.5 * (1000 + rest_density) * dp * dp) {
+      const long c = std::lround(std::floor(p.position[i][0] / dp));
+      top[c] = top.count(c) ? std::max(top[c], p.position[i][1]) : p.position[i][1];
+    }
+  double highest = 0;
+  for (const auto& [c, z] : top) highest = std::max(highest, z + dp / 2);
+  std::vector<double> x, z;
+  for (const auto& [c, zc] : top)
+    if (zc + dp / 2 > 0.2 * highest && zc + dp / 2 < 0.8 * highest)
+      x.push_back((c + 0.5) * dp), z.push_back(zc + dp / 2);
+  return std::atan(-slope(x, z)) * 180 / 3.141592653589793;
+}
+
+// Dry granular slopes (the shipped sediment_slope2d.json; docs/physics/sediment.md 8.4, check
+// 2): a face at phi + 10 = 40 deg slumps to phi = 30 within 3 deg in 3 s; a face at phi - 5
+// = 25 deg stays: its angle within 0.5 deg and every particle within dp/2 of its start.
+TEST(Sediment, DrySlopeSteeperThanPhiSlumpsToPhiAndAGentlerOneStays) {
+  auto json = test::shipped_scene("sediment_slope2d.json");
+  json["output"]["frame_interval"] = 0;
+  const double dp = json["discretisation"]["spacing"];
+  const double rho_m = json["geometry"][0]["density"];
+  {
+    const test::TempDir dir;
+    const RunStates run = run_scene(json, dir);
+    EXPECT_NEAR(slope_angle(run.start, dp, rho_m), 40, 1.5) << "the slope as built";
+    const double angle = slope_angle(run.end, dp, rho_m);
+    EXPECT_NEAR(angle, 30, 3) << "the 40 deg slope ended at " << angle << " deg";
+  }
+  json["geometry"][0]["points"] = {0, 0, 0.2 / std::tan(25 * 3.141592653589793 / 180), 0, 0, 0.2};
+  const test::TempDir dir;
+  const RunStates run = run_scene(json, dir);
+  const double angle0 = slope_angle(run.start, dp, rho_m), angle = slope_angle(run.end, dp, rho_m);
+  EXPECT_NEAR(angle0, 25, 1.5) << "the slope as built";
+  EXPECT_NEAR(angle, angle0, 0.5) << "the 25 deg slope moved to " << angle << " deg";
+  std::map<std::uint64_t, std::array<double, 3>> start;
+  for (std::size_t i = 0; i < run.start.id.size(); ++i)
+    start[run.start.id[i]] = run.start.position[i];
+  double largest = 0;
+  for (std::size_t i = 0; i < run.end.id.size(); ++i) {
+    const auto& x0 = start.at(run.end.id[i]);
+    largest = std::max(largest,
+                       std::hypot(run.end.position[i][0] - x0[0], run.end.position[i][1] - x0[1]));
+  }
+  EXPECT_LT(largest, 0.5 * dp) << "largest displacement " << largest / dp << " dp";
+}
+
+// The top of the fixed bed over x in [x0, x1] in a frame written with the field
+// sediment.regime (2: fixed): the highest fixed particle's z plus dp/2.
+double fixed_bed_height(const std::string& frame, double x0, double x1, double dp) {
+  std::vector<double> position, regime;
+  for (const auto& a : test::frame_arrays(test::read_text(frame))) {
+    auto& out = a.name == "position" ? position : regime;
+    if (a.name != "position" && a.name != "sediment.regime") continue;
+    out.resize(a.bytes.size() / sizeof(double));
+    std::memcpy(out.data(), a.bytes.data(), out.size() * sizeof(double));
+  }
+  double top = -INFINITY;
+  for (std::size_t i = 0; i < regime.size(); ++i)
+    if (regime[i] == 2 && position[3 * i] > x0 && position[3 * i] < x1)
+      top = std::max(top, position[3 * i + 1] + dp / 2);
+  return top;
+}
+
+// The flushing scene (the shipped flushing2d.json, its first 3 s; docs/physics/sediment.md 8.4,
 // check 5 and the flushing case): the sediment's mass is conserved exactly, fixed plus
 // mobile plus flushed, the flushed part counted by the core's outflow (its removed mass
 // less the water's); the outflow erodes the bed at the outlet (the scour cone starts:
-// the sediment surface over the conduit's first 0.3 m falls by at least dp), and where the
+// the fixed bed over the conduit's first 0.3 m falls by at least dp), and where the
 // water is slow, within 0.5 m of the upstream wall, the bed does not move (every sediment
 // particle there within dp/2 of its start; farther downstream the surface layer is
 // eroded from 2 s on, docs/validation/sediment.md).
 TEST(Sediment, FlushingConservesTheSedimentAndScoursOnlyWhereTheFlowErodes) {
   auto json = test::shipped_scene("flushing2d.json");
-  json["run"]["end_time"] = 2.0;
-  json["output"]["frame_interval"] = 0;
+  json["run"]["end_time"] = 3.0;
+  json["output"]["frame_interval"] = 3.0;
+  json["output"]["fields"] = {"sediment.regime"};
   const test::TempDir dir;
   const RunStates run = run_scene(json, dir);
   const double dp = json["discretisation"]["spacing"];
@@ -179,14 +251,7 @@ TEST(Sediment, FlushingConservesTheSedimentAndScoursOnlyWhereTheFlowErodes) {
   auto sediment = [&](double m) { return m > 0.5 * (1000 + rho_m) * dp * dp; };
   double sediment0 = 0, water0 = 0, sediment1 = 0, water1 = 0;
   std::map<std::uint64_t, std::array<double, 3>> start;
-  auto surface = [&](const ParticleSnapshot& p) {  // highest sediment over x in [2.9, 3.2]
-    double z = -INFINITY;
-    for (std::size_t i = 0; i < p.id.size(); ++i)
-      if (p.kind[i] == kFluid && sediment(p.mass[i]) && p.position[i][0] > 2.9 &&
-          p.position[i][0] < 3.2)
-        z = std::max(z, p.position[i][1]);
-    return z;
-  };
+
   for (std::size_t i = 0; i < run.start.id.size(); ++i) {
     if (run.start.kind[i] != kFluid) continue;
     (sediment(run.start.mass[i]) ? sediment0 : water0) += run.start.mass[i];
@@ -203,14 +268,17 @@ TEST(Sediment, FlushingConservesTheSedimentAndScoursOnlyWhereTheFlowErodes) {
                                              run.end.position[i][1] - it->second[1]));
   }
   const double flushed = run.summary.outflow_mass - (water0 - water1);
-  EXPECT_GT(flushed, 0) << "no sediment left through the outlet in 2 s";
+  EXPECT_GT(flushed, 0) << "no sediment left through the outlet in 3 s";
   EXPECT_NEAR(sediment1 + flushed, sediment0, 1e-9 * sediment0)
       << "sediment in the domain " << sediment1 << " kg/m + flushed " << flushed << ", at t = 0 "
       << sediment0;
   const auto row = last_row(dir.file("out/probes/sediment.csv"));
   EXPECT_NEAR(row.at("fixed_mass") + row.at("mobile_mass"), sediment1, 1e-9 * sediment0);
   EXPECT_LT(largest, 0.5 * dp) << "the bed moved upstream, where the water is slow";
-  EXPECT_LT(surface(run.end), surface(run.start) - dp) << "no scour at the outlet";
+  const double bed0 = fixed_bed_height(dir.file("out/frames/frame_000000.vtp"), 2.9, 3.2, dp);
+  const double bed1 = fixed_bed_height(dir.file("out/frames/frame_000001.vtp"), 2.9, 3.2, dp);
+  EXPECT_LT(bed1, bed0 - dp) << "no scour at the outlet: the fixed bed there went from " << bed0
+                             << " to " << bed1 << " m";
 }
 
 }  // namespace

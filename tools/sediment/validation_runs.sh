@@ -27,5 +27,7 @@ bingham bingham_L16_h1.75 6.25e-5 1.75 0.6
 bingham bingham_L16_h1.5 6.25e-5 1.5 0.6
 bingham bingham_L24_h2.0 4.1666666666666665e-5 2.0 0.8
 run bed sediment_bed2d.json
+run slope40 sediment_slope2d.json
+run slope25 sediment_slope2d.json --set "geometry.0.points=[0,0,0.4289,0,0,0.2]"
 run flushing flushing2d.json
 /usr/bin/python3 "$root/tools/sediment/plot_sediment.py" "$out" --docs "$root/docs/validation"
