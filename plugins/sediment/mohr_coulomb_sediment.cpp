@@ -66,10 +66,10 @@ class MohrCoulombSediment final : public Component<D> {
     viscous_walls_ = in_sums_ && s.walls().viscous_wall_particles;
     // Which objects are sediment, and their mixture density.
     const std::size_t objects = s.objects().size();
-    sediment_group_.assign(objects, 0);
+    std::vector<char> sediment_group(objects, 0);
     bool any = false;
     for (std::uint32_t g = 0; g < objects; ++g)
-      if (s.object_phase(g) == "sediment") sediment_group_[g] = 1, any = true;
+      if (s.object_phase(g) == "sediment") sediment_group[g] = 1, any = true;
     if (!any)
       throw InputError(
           "no geometry object has \"phase\": \"sediment\"; give the sediment's fluid object "
@@ -82,7 +82,7 @@ class MohrCoulombSediment final : public Component<D> {
     const auto r0 = P.scalar(P.find_scalar("rest_density"));
     rho_sat_ = 0;
     for (std::size_t i = 0; i < P.size(); ++i)
-      if (P.kind()[i] == kFluid && sediment_group_[group[i]]) {
+      if (P.kind()[i] == kFluid && sediment_group[group[i]]) {
         if (!(r0[i] > rho_w_))
           throw InputError("sediment object '" + std::to_string(group[i]) + "' has density " +
                            std::to_string(r0[i]) + " kg/m^3, not above the water's " +
@@ -104,7 +104,7 @@ class MohrCoulombSediment final : public Component<D> {
     {  // every sediment particle starts fixed; the first evaluation releases what yields
       const auto regime = P.scalar(regime_);
       for (std::size_t i = 0; i < P.size(); ++i)
-        regime[i] = P.kind()[i] == kFluid && sediment_group_[group[i]] ? kFixed : kWater;
+        regime[i] = P.kind()[i] == kFluid && sediment_group[group[i]] ? kFixed : kWater;
     }
     configure_columns(k);
     if (viscous_walls_) {
@@ -199,13 +199,13 @@ class MohrCoulombSediment final : public Component<D> {
  private:
   // Bins of width dp across the up axis, over the domain box: the bed surface of each.
   void configure_columns(const SceneConstants& k) {
-    columns_ = 1;
+    long columns = 1;
     for (int d = 0; d + 1 < D; ++d) {
       lo_[d] = k.domain_min[d];
       count_[d] = std::max<long>(1, std::lround(std::ceil((k.domain_max[d] - lo_[d]) / dp_)) + 1);
-      columns_ *= count_[d];
+      columns *= count_[d];
     }
-    top_.assign(columns_, -1);
+    top_.assign(columns, -1);
   }
   long column_of(const Vec<D>& x) const {
     long c = 0;
@@ -467,12 +467,10 @@ class MohrCoulombSediment final : public Component<D> {
   double initial_mass_ = 0;
   Vec<D> gravity_ = Vec<D>::Zero();
   bool in_sums_ = true, viscous_walls_ = true;
-  std::vector<char> sediment_group_;
   long eroded_ = 0, released_ = 0, avalanched_ = 0;
   // The lattice columns across the up axis and the top sediment particle of each.
   std::array<double, 2> lo_{0, 0};
   std::array<long, 2> count_{1, 1};
-  long columns_ = 1;
   std::vector<long> top_, column_;
   std::vector<Vec<D>> viscous_;  // the viscous part of each particle's acceleration
   ScalarField regime_, viscosity_, shear_rate_, effective_;
