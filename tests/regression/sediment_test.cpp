@@ -73,11 +73,10 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
 // From the steady profile (the mean speed of each row of particles): the plug's speed
 // (the rows with s < y_p/2) within 3 % of u_p, and the plug's half-width, the y_p whose
 // exact profile fits the rows best (least squares; with rows dp apart the width cannot be
-// read off the profile itself), within 5 % of y_p. Issue 16 asks 3 % for both; at this
-// resolution (L/16, h = 2 dp: the yield surface is smeared over the kernel's support,
-// 4 dp = the plug's half-width) the width comes out 3.9 % wide, and at L/24 (0.8 s; the
-// plug speed 4.1 % high, not yet steady) 0.3 % narrow: docs/validation/sediment.md. Not
-// yet met, and said so there and in the issue.
+// read off the profile itself), within 3 % of y_p (issue 16). The scene's h = 1.85 dp keeps
+// the kernel's support (3.7 dp) inside the plug's half-width (4 dp); measured +1.1 % and
+// +1.9 % at 0.6 s, +1.2 % and +1.8 % steady from 0.9 s on; at h = 2 dp the yield surface is
+// smeared and the plug comes out 3.9 % wide (docs/validation/sediment.md).
 TEST(Sediment, BinghamPlugFlowMatchesTheAnalyticPlugWidthAndSpeed) {
   auto json = test::shipped_scene("bingham2d.json");
   json["output"]["frame_interval"] = 0;
@@ -114,7 +113,7 @@ TEST(Sediment, BinghamPlugFlowMatchesTheAnalyticPlugWidthAndSpeed) {
     for (std::size_t q = 0; q < s.size(); ++q) sum += std::pow(u[q] - exact(s[q], trial), 2);
     if (sum < best) best = sum, width = trial;
   }
-  EXPECT_NEAR(width, yp, 0.05 * yp) << "plug half-width " << width << " m, analytic " << yp;
+  EXPECT_NEAR(width, yp, 0.03 * yp) << "plug half-width " << width << " m, analytic " << yp;
 }
 
 // A submerged bed at rest (the shipped sediment_bed2d.json, 20 s; check 1 of 8.4 in
@@ -191,41 +190,86 @@ double slope_angle(const ParticleSnapshot& p, double dp, double rest_density) {
   return std::atan(-slope(x, z)) * 180 / 3.141592653589793;
 }
 
-// Dry granular slopes (the shipped sediment_slope2d.json; docs/physics/sediment.md 8.4, check
-// 2): a face at phi + 10 = 40 deg slumps to phi = 30 within 3 deg in 3 s; a face at phi - 5
-// = 25 deg stays: its angle within 0.5 deg and every particle within dp/2 of its start.
-TEST(Sediment, DrySlopeSteeperThanPhiSlumpsToPhiAndAGentlerOneStays) {
-  auto json = test::shipped_scene("sediment_slope2d.json");
+// A granular slope scene (phi = 30 deg, a wedge 0.2 m high against the left wall, its face at
+// phi + 10 = 40 deg) slumps to phi within 3 deg by the scene's end. The face as built is
+// within `built` deg of 40 (the lattice's staircase).
+void expect_steeper_slope_slumps_to_phi(nlohmann::json json, double built) {
   json["output"]["frame_interval"] = 0;
   const double dp = json["discretisation"]["spacing"];
   const double rho_m = json["geometry"][0]["density"];
-  {
-    const test::TempDir dir;
-    const RunStates run = run_scene(json, dir);
-    EXPECT_NEAR(slope_angle(run.start, dp, rho_m), 40, 1.5) << "the slope as built";
-    const double angle = slope_angle(run.end, dp, rho_m);
-    EXPECT_NEAR(angle, 30, 3) << "the 40 deg slope ended at " << angle << " deg";
-    // The component's own figure of the face (summary.json) is the same line.
-    const auto figures = sediment_figures(dir);
-    EXPECT_NEAR(figures["face_angle_deg"].get<double>(), angle, 0.1);
-    EXPECT_NEAR(figures["repose_error_deg"].get<double>(), std::abs(angle - 30), 0.1);
-  }
-  json["geometry"][0]["points"] = {0, 0, 0.2 / std::tan(25 * 3.141592653589793 / 180), 0, 0, 0.2};
+  const test::TempDir dir;
+  const RunStates run = run_scene(json, dir);
+  EXPECT_NEAR(slope_angle(run.start, dp, rho_m), 40, built) << "the slope as built";
+  const double angle = slope_angle(run.end, dp, rho_m);
+  EXPECT_NEAR(angle, 30, 3) << "the 40 deg slope ended at " << angle << " deg";
+  // The component's own figure of the face (summary.json) is the same line.
+  const auto figures = sediment_figures(dir);
+  EXPECT_NEAR(figures["face_angle_deg"].get<double>(), angle, 0.1);
+  EXPECT_NEAR(figures["repose_error_deg"].get<double>(), std::abs(angle - 30), 0.1);
+}
+
+// The same scene with its face at phi - 5 = 25 deg stays: every sediment particle within
+// dp/2 of its start and the fitted angle within `resolved` deg of the one as built (the
+// fit's resolution: a grain that crosses a column's edge moves that column's top by dp), the
+// face as built within `built` deg of 25. With `water` the still water over the wedge is
+// the scene's second polygon, its corner on the wedge's toe moved with it.
+void expect_gentler_slope_stays(nlohmann::json json, bool water, double built, double resolved) {
+  json["output"]["frame_interval"] = 0;
+  const double dp = json["discretisation"]["spacing"];
+  const double rho_m = json["geometry"][0]["density"];
+  const double toe = 0.2 / std::tan(25 * 3.141592653589793 / 180);
+  json["geometry"][0]["points"] = {0, 0, toe, 0, 0, 0.2};
+  if (water) json["geometry"][1]["points"][2] = toe;
   const test::TempDir dir;
   const RunStates run = run_scene(json, dir);
   const double angle0 = slope_angle(run.start, dp, rho_m), angle = slope_angle(run.end, dp, rho_m);
-  EXPECT_NEAR(angle0, 25, 1.5) << "the slope as built";
-  EXPECT_NEAR(angle, angle0, 0.5) << "the 25 deg slope moved to " << angle << " deg";
+  EXPECT_NEAR(angle0, 25, built) << "the slope as built";
+  EXPECT_NEAR(angle, angle0, resolved) << "the 25 deg slope moved to " << angle << " deg";
   std::map<std::uint64_t, std::array<double, 3>> start;
   for (std::size_t i = 0; i < run.start.id.size(); ++i)
-    start[run.start.id[i]] = run.start.position[i];
+    if (run.start.mass[i] > 0.5 * (1000 + rho_m) * dp * dp)
+      start[run.start.id[i]] = run.start.position[i];
   double largest = 0;
   for (std::size_t i = 0; i < run.end.id.size(); ++i) {
-    const auto& x0 = start.at(run.end.id[i]);
+    const auto it = start.find(run.end.id[i]);
+    if (it == start.end()) continue;
+    const auto& x0 = it->second;
     largest = std::max(largest,
                        std::hypot(run.end.position[i][0] - x0[0], run.end.position[i][1] - x0[1]));
   }
-  EXPECT_LT(largest, 0.5 * dp) << "largest displacement " << largest / dp << " dp";
+  EXPECT_LT(largest, 0.5 * dp) << "largest sediment displacement " << largest / dp << " dp";
+}
+
+// Dry granular slopes (the shipped sediment_slope2d.json, 3 s, dp = 0.01 m = H/20;
+// docs/physics/sediment.md 8.4, check 2): the faces as built within 1.5 deg, the fit over
+// the 10-14 columns of its window resolves 0.5 deg.
+TEST(Sediment, DrySlopeSteeperThanPhiSlumpsToPhi) {
+  expect_steeper_slope_slumps_to_phi(test::shipped_scene("sediment_slope2d.json"), 1.5);
+}
+TEST(Sediment, DrySlopeGentlerThanPhiStays) {
+  expect_gentler_slope_stays(test::shipped_scene("sediment_slope2d.json"), false, 1.5, 0.5);
+}
+
+// Submerged granular slopes (the shipped sediment_slope_submerged2d.json, 10 s under 0.3 m of
+// still water, the pore pressure hydrostatic; check 2), at dp = 0.02 m (H/10) with mu_max =
+// 300 Pa s: the one setting of the study docs/studies/sediment_slope at H/10 that comes within
+// 3 deg of phi (29.0 deg; 10 Pa s and the default over-slump to 22 and 26 deg), and the one a
+// CI run affords (the scene's own H/20 takes 5.5-6.5 min a run). The freed grains' drag per
+// unit mass grows as mu_max/dp^2, so mu_max is chosen with dp: docs/validation/sediment.md.
+// On the coarse lattice the faces as built are within 2.5 deg and the fit over the 5-7
+// columns of its window resolves 1.5 deg (measured: 40 deg as built 38.2, ended 29.0; 25 deg
+// as built 24.0, ended 25.0, one grain freed and every grain within dp/2).
+nlohmann::json submerged_slope_at_h10() {
+  auto json = test::shipped_scene("sediment_slope_submerged2d.json");
+  json["discretisation"]["spacing"] = 0.02;
+  json["components"][1]["viscosity_limit"] = 300;
+  return json;
+}
+TEST(Sediment, SubmergedSlopeSteeperThanPhiSlumpsToPhi) {
+  expect_steeper_slope_slumps_to_phi(submerged_slope_at_h10(), 2.5);
+}
+TEST(Sediment, SubmergedSlopeGentlerThanPhiStays) {
+  expect_gentler_slope_stays(submerged_slope_at_h10(), true, 2.5, 1.5);
 }
 
 // Granular column collapse (the shipped column_collapse2d.json; docs/physics/sediment.md 8.4,

@@ -217,7 +217,8 @@ def collapse_figure(out, docs, phi=30.0, dp=0.01, height=0.2):
 
 
 def slope_figures(out):
-    for name in ("slope40", "slope25", "slope40_submerged", "slope25_submerged"):
+    for name in ("slope40", "slope25", "slope40_submerged", "slope25_submerged",
+                 "slope40_submerged_H10", "slope25_submerged_H10"):
         folder = os.path.join(out, name)
         if os.path.isdir(folder):
             print(f"{name}: final face angle {summary_figure(folder, 'face_angle_deg'):.1f} deg")

@@ -23,14 +23,23 @@ bingham() {  # name, spacing, smoothing ratio, end time
   echo "$2" > "$out/$1/spacing"
 }
 bingham bingham_L16_h2.0 6.25e-5 2.0 1.5
+bingham bingham_L16_h1.9 6.25e-5 1.9 0.6
+bingham bingham_L16_h1.85 6.25e-5 1.85 1.5
 bingham bingham_L16_h1.75 6.25e-5 1.75 0.6
 bingham bingham_L16_h1.5 6.25e-5 1.5 0.6
 bingham bingham_L24_h2.0 4.1666666666666665e-5 2.0 0.8
+bingham bingham_L24_h1.85 4.1666666666666665e-5 1.85 0.8
 run bed sediment_bed2d.json
 run slope40 sediment_slope2d.json
 run slope25 sediment_slope2d.json --set "geometry.0.points=[0,0,0.4289,0,0,0.2]"
 run slope40_submerged sediment_slope_submerged2d.json
 run slope25_submerged sediment_slope_submerged2d.json --set "geometry.0.points=[0,0,0.4289,0,0,0.2]" \
+  --set "geometry.1.points=[0,0.2,0.4289,0,0.8,0,0.8,0.3,0,0.3]"
+# The submerged slopes of the test, at H/10 with mu_max = 300 Pa s.
+run slope40_submerged_H10 sediment_slope_submerged2d.json --set discretisation.spacing=0.02 \
+  --set components.1.viscosity_limit=300
+run slope25_submerged_H10 sediment_slope_submerged2d.json --set discretisation.spacing=0.02 \
+  --set components.1.viscosity_limit=300 --set "geometry.0.points=[0,0,0.4289,0,0,0.2]" \
   --set "geometry.1.points=[0,0.2,0.4289,0,0.8,0,0.8,0.3,0,0.3]"
 run collapse_a0.5 column_collapse2d.json --set "geometry.0.max=[0.4,0.2]"
 run collapse_a1 column_collapse2d.json
