@@ -51,6 +51,7 @@ class MohrCoulombSediment final : public Component<D> {
         yield_release_(p.string("release") == "yield"),
         avalanche_(p.boolean("avalanche")),
         overburden_(p.boolean("overburden_floor")),
+        slope_correction_(p.boolean("slope_correction")),
         probe_name_(p.string("probe")) {
     clock_.interval = p.number("probe_interval");
   }
@@ -227,10 +228,11 @@ class MohrCoulombSediment final : public Component<D> {
     }
     return c;
   }
-  // The slope |grad z_top| of the bed surface at column `col`: the least-squares plane
+  using Gradient = Eigen::Matrix<double, D - 1, 1>;
+  // The gradient grad z_top of the bed surface at column `col`: the least-squares plane
   // (line in 2D) through the tops of the columns within 3 of it. On a lattice the tops
   // step by dp; the fit over 7 columns reads the slope of the staircase, not of a step.
-  double bed_slope(long col, std::span<const Vec<D>> x) const {
+  Gradient bed_gradient(long col, std::span<const Vec<D>> x) const {
     constexpr int w = 3;
     constexpr int n = D;  // unknowns: the height and the D - 1 slopes
     Eigen::Matrix<double, n, n> M = Eigen::Matrix<double, n, n>::Zero();
@@ -256,9 +258,23 @@ class MohrCoulombSediment final : public Component<D> {
         r += phi * z;
       }
     if (M(1, 1) < 8 * dp_ * dp_ || std::abs(M.determinant()) < 1e-12 * std::pow(dp_, 2 * (n - 1)))
-      return 0;  // too few columns to fit
+      return Gradient::Zero();  // too few columns to fit
     const Eigen::Matrix<double, n, 1> fit = M.ldlt().solve(r);
-    return fit.tail(n - 1).norm();
+    return fit.template tail<n - 1>();
+  }
+  // The slope |grad z_top| of the bed surface at column `col`.
+  double bed_slope(long col, std::span<const Vec<D>> x) const {
+    return bed_gradient(col, x).norm();
+  }
+  // theta_c/theta_c0 (docs/physics/sediment.md 8.3) at column `col` under a flow of
+  // velocity `flow`: the bed's slopes along and across the flow's horizontal direction.
+  double slope_factor(long col, std::span<const Vec<D>> x, const Vec<D>& flow) const {
+    Gradient along = flow.template head<D - 1>();
+    if (!slope_correction_ || along.norm() == 0) return 1;
+    along.normalize();
+    const Gradient g = bed_gradient(col, x);
+    const double rise = g.dot(along);  // the bed's rise per unit length along the flow
+    return slope_shields_factor(-rise, (g - rise * along).norm(), tan_phi_);
   }
   // The angle (deg) of the least-squares line through the column surfaces between 20 and
   // 80 % of the way from the sediment's base to its highest surface: the face of a heap
@@ -446,6 +462,7 @@ class MohrCoulombSediment final : public Component<D> {
         }
         // The wetted bed surface: the nearest water particle above, its speed and height.
         double nearest = INFINITY, speed = 0, height = 0;
+        Vec<D> flow = Vec<D>::Zero();
         if (erosion_ && surface)
           for (std::size_t q = nl.begin(i); q < nl.end(i); ++q) {
             const std::uint32_t j = nl.j[q];
@@ -454,12 +471,15 @@ class MohrCoulombSediment final : public Component<D> {
             if (xji[D - 1] <= 0 || xji.squaredNorm() >= nearest) continue;
             nearest = xji.squaredNorm();
             speed = u[j].norm();
+            flow = u[j];
             height = std::max(xji[D - 1] - 0.5 * dp_, 0.25 * dp_);
           }
         if (std::isfinite(nearest)) {
           const double ustar = friction_velocity(speed, height, nu, roughness);
           const double theta = shields_number(ustar, rho_grain_, rho_w_, d50_, g_);
-          if (!release && theta >= critical_shields_van_rijn(roughness * ustar / nu)) {
+          const double critical =
+              critical_shields_van_rijn(roughness * ustar / nu) * slope_factor(column_[i], x, flow);
+          if (!release && theta >= critical) {
             release = true;
             ++eroded;
           }
@@ -513,7 +533,8 @@ class MohrCoulombSediment final : public Component<D> {
   }
 
   double tan_phi_, friction_angle_, cohesion_, d50_, porosity_, mu_max_, mu_water_, rest_speed_;
-  bool erosion_, pore_pressure_, harmonic_, yield_release_, avalanche_, overburden_;
+  bool erosion_, pore_pressure_, harmonic_, yield_release_, avalanche_, overburden_,
+      slope_correction_;
   std::string probe_name_;
   SampleClock clock_;
   int probe_ = -1;
@@ -559,7 +580,9 @@ FLUMEN_PLUGIN(flumen_sediment, registry) {
        "mu_j/(mu_i + mu_j)\n"
        "fixed (u = a = 0) from t = 0; release erosion: freed at the wetted bed surface when theta "
        "= "
-       "rho_w u*^2/(g (rho_s - rho_w) d50) >= theta_c(Re*) (van Rijn), deposited when mu = mu_max "
+       "rho_w u*^2/(g (rho_s - rho_w) d50) >= k theta_c(Re*) (van Rijn; k of the bed slope, "
+       "Seminara "
+       "et al. 2002), deposited when mu = mu_max "
        "on the bed; release yield: also freed when |a_i| > tan(phi) |a_p,i + (rho_w/rho_i) g| or "
        "mu < mu_max\n"
        "dt <= 0.125 h^2 rho/mu over the mobile sediment",
@@ -591,6 +614,10 @@ FLUMEN_PLUGIN(flumen_sediment, registry) {
         boolean("avalanche", true,
                 "the top particle of a column is freed where the bed surface (a line through "
                 "the column tops within 3 dp) is steeper than phi: the angle of repose"),
+        boolean("slope_correction", true,
+                "the critical Shields number on a sloping bed is k theta_c (Seminara et al. 2002, "
+                "lift neglected): k = sin(phi - beta)/sin(phi) for a bed falling at beta along "
+                "the flow, 1 on a flat bed, 0 on a face at phi; false: theta_c everywhere"),
         boolean("overburden_floor", true,
                 "p' is at least the buoyant weight of the sediment above the particle in its "
                 "column (the SPH pressure falls short within h of the bed surface); false: p' "

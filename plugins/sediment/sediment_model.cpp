@@ -27,6 +27,16 @@ double critical_shields_van_rijn(double grain_reynolds) {
   return 0.010595 * std::log(grain_reynolds) + 0.110476 / grain_reynolds + 0.0027197;
 }
 
+double slope_shields_factor(double tan_along, double tan_across, double tan_phi) {
+  // A bed steeper than phi (tan^2 beta + tan^2 gamma = tan^2 of the bed's inclination) does
+  // not hold the grain without flow: it moves under any.
+  const double slope2 = tan_along * tan_along + tan_across * tan_across;
+  if (slope2 >= tan_phi * tan_phi) return 0;
+  const double b = tan_along / std::sqrt(1 + tan_along * tan_along) / tan_phi;  // sin(beta)/mu
+  const double c = (slope2 / (tan_phi * tan_phi) - 1) / (1 + slope2);
+  return std::max(0.0, -b + std::sqrt(std::max(b * b - c, 0.0)));
+}
+
 double shields_number(double friction_velocity, double grain_density, double water_density,
                       double d50, double gravity) {
   return water_density * friction_velocity * friction_velocity /

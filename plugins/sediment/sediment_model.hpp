@@ -31,6 +31,16 @@ MixtureViscosity mixture_viscosity(double yield_stress, double shear_rate, doubl
 // 0.068 above.
 double critical_shields_van_rijn(double grain_reynolds);
 
+// Ratio k = theta_c/theta_c0 of the critical Shields number on a sloping bed to the flat
+// bed's (Seminara, Solari & Parker 2002, Water Resour. Res. 38(11):1249, lift neglected, as in
+// SPHERA's compute_k_BetaGamma), for the bed's slopes tan(beta) along the flow (positive where
+// the bed falls in the flow's direction) and tan(gamma) across it, mu = tan(phi): k is the
+// positive root of k^2 + 2 k sin(beta)/mu + (tan^2 beta + tan^2 gamma - mu^2)/(mu^2 (1 +
+// tan^2 beta + tan^2 gamma)) = 0; across-flow free, k = cos(beta) - sin(beta)/mu =
+// sin(phi - beta)/sin(phi). 1 on a flat bed, above 1 on an adverse slope, 0 where the bed's
+// inclination reaches phi (the grain then moves under any flow).
+double slope_shields_factor(double tan_along, double tan_across, double tan_phi);
+
 // Shields number theta = rho_w u*^2 / (g (rho_s - rho_w) d50) of a friction velocity u*
 // (m/s) on grains of median diameter d50 (m).
 double shields_number(double friction_velocity, double grain_density, double water_density,

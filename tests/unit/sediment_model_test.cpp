@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
 #include <cmath>
 #include <numbers>
 
@@ -62,6 +64,37 @@ TEST(SedimentModel, CriticalShieldsNumberFollowsTheShieldsCurve) {
   EXPECT_NEAR(critical_shields_van_rijn(499.999), 0.068, 0.02 * 0.068);
   EXPECT_DOUBLE_EQ(critical_shields_van_rijn(0.5), 0.1);
   EXPECT_DOUBLE_EQ(critical_shields_van_rijn(1000), 0.068);
+}
+
+// The slope factor is Coulomb's balance of a grain on the bed plane z = -tan(beta) x +
+// tan(gamma) y under a flow along the plane's x direction: the critical drag tau makes
+// |tau s + W_t| = tan(phi) W_n (W_t, W_n the weight's components in and normal to the plane,
+// s the flow's unit vector in the plane), and k = tau/(tan(phi) W). Solved here by bisection
+// on tau, independently of the closed form; along the flow alone k = sin(phi - beta)/sin(phi).
+TEST(SedimentModel, SlopeShieldsFactorIsCoulombsBalanceOnTheBedPlane) {
+  const double mu = std::tan(30 * kDeg);
+  EXPECT_DOUBLE_EQ(slope_shields_factor(0, 0, mu), 1);
+  EXPECT_EQ(slope_shields_factor(mu, 0, mu), 0);  // a downstream face at phi
+  EXPECT_EQ(slope_shields_factor(0, mu, mu), 0);  // a side slope at phi
+  for (const double beta : {-28.0, -20.0, 10.0, 25.0})
+    EXPECT_NEAR(slope_shields_factor(std::tan(beta * kDeg), 0, mu),
+                std::sin((30 - beta) * kDeg) / std::sin(30 * kDeg), 1e-12);
+  for (const double tb : {-0.4, -0.1, 0.0, 0.2, 0.35})
+    for (const double tg : {0.0, 0.15, 0.3, 0.45}) {
+      using V = Eigen::Vector3d;
+      const V ex = V(1, 0, -tb).normalized(), ey = V(0, 1, tg).normalized();
+      const V n = ex.cross(ey).normalized(), s = ex;
+      const V w(0, 0, -1);                   // the grain's (buoyant) weight, W = 1
+      const V wt = w - w.dot(n) * n;         // in the plane
+      const double wn = std::abs(w.dot(n));  // normal to it
+      double lo = 0, hi = 10;                // tau = 0 holds the grain when k > 0
+      if ((wt).norm() >= mu * wn) hi = 0;    // the slope itself is beyond phi
+      for (int k = 0; k < 200 && hi > 0; ++k) {
+        const double tau = 0.5 * (lo + hi);
+        ((tau * s + wt).norm() < mu * wn ? lo : hi) = tau;
+      }
+      EXPECT_NEAR(slope_shields_factor(tb, tg, mu), hi / mu, 1e-9) << tb << ", " << tg;
+    }
 }
 
 // theta = rho_w u*^2 / (g (rho_s - rho_w) d50): sand of d50 = 0.5 mm under u* = 2 cm/s.
