@@ -76,7 +76,8 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
 // read off the profile itself), within 3 % of y_p (issue 16). The scene's h = 1.85 dp keeps
 // the kernel's support (3.7 dp) inside the plug's half-width (4 dp); measured +1.1 % and
 // +1.9 % at 0.6 s, +1.2 % and +1.8 % steady from 0.9 s on; at h = 2 dp the yield surface is
-// smeared and the plug comes out 3.9 % wide (docs/validation/sediment.md).
+// smeared and the plug comes out 3.9 % wide. h was chosen from that sweep, and the result is
+// not converged: at L/24 the plug runs 6 % fast (docs/validation/sediment.md).
 TEST(Sediment, BinghamPlugFlowMatchesTheAnalyticPlugWidthAndSpeed) {
   auto json = test::shipped_scene("bingham2d.json");
   json["output"]["frame_interval"] = 0;
