@@ -461,7 +461,7 @@ class MohrCoulombSediment final : public Component<D> {
           ++avalanched;
         }
         // The wetted bed surface: the nearest water particle above, its speed and height.
-        double nearest = INFINITY, speed = 0, height = 0;
+        double nearest = INFINITY, height = 0;
         Vec<D> flow = Vec<D>::Zero();
         if (erosion_ && surface)
           for (std::size_t q = nl.begin(i); q < nl.end(i); ++q) {
@@ -470,16 +470,14 @@ class MohrCoulombSediment final : public Component<D> {
             const Vec<D> xji = -nl.displacement(x, i, q);
             if (xji[D - 1] <= 0 || xji.squaredNorm() >= nearest) continue;
             nearest = xji.squaredNorm();
-            speed = u[j].norm();
             flow = u[j];
             height = std::max(xji[D - 1] - 0.5 * dp_, 0.25 * dp_);
           }
         if (std::isfinite(nearest)) {
-          const double ustar = friction_velocity(speed, height, nu, roughness);
+          const double ustar = friction_velocity(flow.norm(), height, nu, roughness);
           const double theta = shields_number(ustar, rho_grain_, rho_w_, d50_, g_);
-          const double critical =
-              critical_shields_van_rijn(roughness * ustar / nu) * slope_factor(column_[i], x, flow);
-          if (!release && theta >= critical) {
+          if (!release && theta >= critical_shields_van_rijn(roughness * ustar / nu) *
+                                       slope_factor(column_[i], x, flow)) {
             release = true;
             ++eroded;
           }
@@ -581,8 +579,7 @@ FLUMEN_PLUGIN(flumen_sediment, registry) {
        "fixed (u = a = 0) from t = 0; release erosion: freed at the wetted bed surface when theta "
        "= "
        "rho_w u*^2/(g (rho_s - rho_w) d50) >= k theta_c(Re*) (van Rijn; k of the bed slope, "
-       "Seminara "
-       "et al. 2002), deposited when mu = mu_max "
+       "Seminara et al. 2002), deposited when mu = mu_max "
        "on the bed; release yield: also freed when |a_i| > tan(phi) |a_p,i + (rho_w/rho_i) g| or "
        "mu < mu_max\n"
        "dt <= 0.125 h^2 rho/mu over the mobile sediment",
