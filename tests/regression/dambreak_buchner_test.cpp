@@ -50,6 +50,7 @@ struct BuchnerCase {
   bool surface_walls;  // ghost / semi-analytic: marker layer, walls outside the SPH sums
   // Bounds, relative to the experiment; a negative bound is not asserted.
   double rise, peak, impulse;
+  double spacing;               // dp (m): 0.02 is H/30, 0.015 H/40
   const char* extra = nullptr;  // JSON object merged into the wall component (components/4)
 };
 
@@ -57,10 +58,11 @@ class DamBreakBuchner : public ::testing::TestWithParam<BuchnerCase> {};
 
 TEST_P(DamBreakBuchner, PressureAtP1) {
   const auto& c = GetParam();
-  // Given the shipped scene (H = 0.6 m, dp = H/40, free-slip viscosity) with the walls
-  // under test,
+  // Given the shipped scene (H = 0.6 m, free-slip viscosity) at the case's H/dp with the
+  // walls under test,
   auto json = test::shipped_scene("dambreak2d_buchner.json");
   json["probes"] = nlohmann::json::array({json["probes"][0]});
+  json["discretisation"]["spacing"] = c.spacing;
   json["components"][4]["type"] = c.wall_method;
   if (c.surface_walls) json["geometry"][1]["layers"] = 1;
   if (c.extra) {
@@ -103,20 +105,26 @@ TEST_P(DamBreakBuchner, PressureAtP1) {
   EXPECT_NEAR(f.impulse, exp.impulse, c.impulse * exp.impulse);
 }
 
-// Dummy walls (measured +1.6 %, +9 %, -22 %) meet the experiment; the others are slower
-// at the front and lose much of the impulse, and the impact peak of dynamic and ghost walls
-// is off (0.52, 1.87 against 0.69), not asserted: measured arrival +13.7 %, +10.9 %,
-// impulse -41 %, -42 %. Semi-analytic walls: arrival +5.4 %, peak 0.674 (-2 %), impulse
-// -36 % (2026-12-17, the consistent form on every wall; before, on the right wall the
-// standard one and a spike of 4.26). Repulsive walls (Kajtar form): arrival +10 %, peak
-// 0.44 (-35 %), impulse -37 % (Kos form: +17.5 %, 0.48, -31 %).
+// Measured (2026-12-22; arrival, impact peak 0.687 in the experiment, impulse). Dummy walls
+// meet the experiment: at H/30 +2.3 %, 0.675 (-1.7 %), -19.9 % (H/40: +1.9 %, +5.3 %,
+// -23.0 %). The others are slower at the front and lose much of the impulse, and the
+// impact peak of dynamic, repulsive and ghost walls is off, not asserted: ghost walls at
+// H/30 +3.3 %, a spike of 5.98, -43.7 % (H/40: +10.9 %, 1.87, -42 %). Repulsive walls
+// (Kajtar form) run at H/40 (+10 %, 0.44, -37 %): at H/30 the arrival is +13.6 %, too near
+// its bound of 14 % to assert there. Dynamic walls run at H/40 (+13.7 %, 0.52, -41 %): at
+// H/30 they hold the fluid so far off the wall that the sensor on its face reads dry
+// (kernel sum below min_kernel_sum) for the whole run.
+// Semi-analytic walls run at H/40 (+5.4 %, 0.674, -36 %): at H/30 the peak is 0.458
+// (-33 %), past its bound, and the arrival +8.0 %. The coarser cases take about 40 % of
+// the time of H/40 (the ghost case, symplectic: 37 s against 124 s on one core).
 INSTANTIATE_TEST_SUITE_P(
     WallMethods, DamBreakBuchner,
-    ::testing::Values(BuchnerCase{"boundary.dummy", false, 0.05, 0.25, 0.30},
-                      BuchnerCase{"boundary.dynamic", false, 0.16, -1, 0.45},
-                      BuchnerCase{"boundary.repulsive", false, 0.14, -1, 0.45},
-                      BuchnerCase{"boundary.ghost", true, 0.14, -1, 0.45, R"({"alpha": 0.02})"},
-                      BuchnerCase{"boundary.semi_analytic", true, 0.08, 0.25, 0.42}),
+    ::testing::Values(BuchnerCase{"boundary.dummy", false, 0.05, 0.25, 0.30, 0.02},
+                      BuchnerCase{"boundary.dynamic", false, 0.16, -1, 0.45, 0.015},
+                      BuchnerCase{"boundary.repulsive", false, 0.14, -1, 0.45, 0.015},
+                      BuchnerCase{"boundary.ghost", true, 0.14, -1, 0.45, 0.02,
+                                  R"({"alpha": 0.02})"},
+                      BuchnerCase{"boundary.semi_analytic", true, 0.08, 0.25, 0.42, 0.015}),
     [](const auto& info) {
       std::string n = info.param.wall_method;
       return n.substr(n.find('.') + 1);

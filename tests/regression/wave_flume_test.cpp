@@ -1,7 +1,7 @@
 // The wave flume (issue 14, seed 4.1): piston and flap wavemakers against Biesel's transfer
 // function, the linear dispersion relation, the damping zone's reflection, the mean level
 // over 30 periods and second-order generation, at a resolution CI affords (d/dp = 10, or
-// 20 for kd = 2; docs/validation/waves.md has the finer runs).
+// 15 for kd = 2; docs/validation/waves.md has the finer runs).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -203,7 +203,10 @@ TEST(WaveFlume, PistonKd1Over30Periods) {
 }
 
 // Piston at kd = 0.5 (T = 2.9510 s, H = 0.05 m: H/d = 0.1, H/L = 0.008; d/dp = 10) and
-// kd = 2.0 (T = 1.0216 s, H = 0.03 m, H/L = 0.019; d/dp = 20, H/dp = 1.2).
+// kd = 2.0 (T = 1.0216 s, H = 0.03 m, H/L = 0.019; d/dp = 15, H/dp = 0.9). At kd = 2,
+// measured 2026-12-22: H1/H = 0.992, 0.985, 0.973 at 2, 3, 4 d (H_zc/H 1.001, 0.972, 0.967),
+// 41 s on one core beside another test; at d/dp = 20 (the earlier CI resolution) 0.989,
+// 0.971, 0.951 in 95 s.
 TEST(WaveFlume, PistonKd05HeightMatchesBiesel) {
   Flume f;
   f.period = 2.9510, f.height = 0.05;
@@ -216,7 +219,7 @@ TEST(WaveFlume, PistonKd05HeightMatchesBiesel) {
 
 TEST(WaveFlume, PistonKd2HeightMatchesBiesel) {
   Flume f;
-  f.period = 1.0216, f.height = 0.03, f.dp = 0.025;
+  f.period = 1.0216, f.height = 0.03, f.dp = 0.5 / 15;
   f.zone_start = 2.5, f.zone_end = 4.9;
   f.gauges = {1.0, 1.5, 2.0};
   f.end_time = 2 * f.period + 2.0 / 0.88 + 7 * f.period + 0.2;
@@ -259,7 +262,9 @@ TEST(WaveFlume, GhostWallsKeepTheFluidInFrontOfAPaddleThinnerThanTheirReach) {
 // least squares into the part bound to the first harmonic (beta Z1(x)^2) and the free
 // wave (F e^{-i k2 x}, (2w)^2 = g k2 tanh(k2 d)). The free one must be smaller with order 2 than
 // with order 1; for order 1 the theory gives the free amplitude m1(k2 d) A2 = 1.93 x 0.51 = 0.98
-// mm.
+// mm. The fit is over 3 periods (6 of the second harmonic); measured 2026-12-22: free 2.12
+// mm with order 1, 0.71 mm with order 2 (bound 5.63, 5.89 mm), in 45 s on one core (81 s
+// over 5 periods).
 TEST(WaveFlume, SecondOrderPaddleSuppressesTheFreeSecondHarmonic) {
   const std::vector<double> xs = {2.5, 2.875, 3.25, 3.625, 4.0};
   double free_amplitude[2] = {0, 0};
@@ -269,7 +274,7 @@ TEST(WaveFlume, SecondOrderPaddleSuppressesTheFreeSecondHarmonic) {
     f.gauges = xs;
     const double w2 = 2 * 2 * kPi / f.period, k2 = wave_number(w2), cg2 = group_velocity(w2, k2);
     // The free second harmonic travels at its own, slower group velocity.
-    const double t0 = 2 * f.period + xs.back() / cg2 + 2 * f.period, t1 = t0 + 5 * f.period;
+    const double t0 = 2 * f.period + xs.back() / cg2 + 2 * f.period, t1 = t0 + 3 * f.period;
     f.end_time = t1 + 0.1;
     const auto r = run_flume(f);
     std::vector<std::complex<double>> z1, z2;
