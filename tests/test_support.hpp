@@ -104,10 +104,10 @@ inline nlohmann::json predicted_velocity_verlet(double cfl) {
   return {{"type", "integrator.velocity_verlet"}, {"predict", true}, {"cfl", cfl}};
 }
 
-// The scene with fluid.continuity, fluid.momentum, viscosity.artificial and
-// diffusion.density replaced by one fluid.wcsph with the same options, first in the
-// list. The rates are the same to round-off (FusedFluidPass), so a test that asserts
-// physics runs faster with it and asserts the same. Call it after indexing components.
+// The scene with fluid.continuity, fluid.momentum, viscosity.artificial,
+// viscosity.laminar and diffusion.density replaced by one fluid.wcsph with the same
+// options, first in the list. The rates are the same to round-off (FusedFluidPass), so a test that
+// asserts physics runs faster with it and asserts the same. Call it after indexing components.
 inline nlohmann::json fused_fluid_terms(nlohmann::json json) {
   nlohmann::json fused = {{"type", "fluid.wcsph"}, {"alpha", 0.0}, {"beta", 0.0}, {"delta", 0.0}};
   nlohmann::json rest = nlohmann::json::array();
@@ -128,6 +128,8 @@ inline nlohmann::json fused_fluid_terms(nlohmann::json json) {
     } else if (type == "viscosity.artificial") {
       fused["alpha"] = c.value("alpha", 0.1);
       fused["beta"] = c.value("beta", 0.0);
+    } else if (type == "viscosity.laminar") {
+      fused["nu"] = c.value("nu", 1e-6);
     } else if (type == "diffusion.density") {
       fused["delta"] = c.value("delta", 0.1);
       fused["diffusion_form"] = c.value("form", "fourtakas");

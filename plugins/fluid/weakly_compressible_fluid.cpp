@@ -1,5 +1,5 @@
 // The weakly compressible fluid in one pass over the neighbours: continuity, pressure
-// gradient, artificial viscosity and density diffusion (docs/physics/fluid.md 2.12).
+// gradient, artificial and laminar viscosity and density diffusion (docs/physics/fluid.md 2.12).
 #include <cmath>
 #include <type_traits>
 #include <vector>
@@ -7,18 +7,24 @@
 #include "fluid_components.hpp"
 #include "flumen/error.hpp"
 #include "flumen/kernel_row.hpp"
+#include "flumen/no_slip_wall.hpp"
 #include "flumen/parallel.hpp"
 
 namespace flumen::fluid {
 namespace {
 
-// The terms of fluid.continuity, fluid.momentum, viscosity.artificial and
-// diffusion.density with the same options, summed in one loop, so that each pair is
+// The terms of fluid.continuity, fluid.momentum, viscosity.artificial, viscosity.laminar
+// and diffusion.density with the same options, summed in one loop, so that each pair is
 // loaded once and shares r_ij^2 + 0.01 h^2, V_j = m_j/rho_j and p_j/rho_j^2:
 //   D rho_i/Dt = sum_j m_j u_ij . grad_i W_ij                                 (seed eq. 31)
 //              + 2 delta h c0 sum_j psi_ij (x_ji . grad_i W_ij)/(r_ij^2 + eta^2) V_j
 //   Du_i/Dt    = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij  (seed eqs. 32-33)
-// The walls enter as in the separate components (the boundary component's decision).
+//              + nu sum_j (V_j + m_j/rho_i) (x_ij . grad_i W_ij)/(r_ij^2 + eta^2) u_ij
+// the last the laminar term of Morris, Fox & Zhu (1997, eq. 8) with mu = rho nu, so that
+// m_j (mu_i + mu_j)/(rho_i rho_j) = nu (V_j + m_j/rho_i). The walls enter as in the
+// separate components (the boundary component's decision); with no-slip wall particles
+// the laminar term takes a wall particle's velocity as 2 u_w - u~_w (Adami, Hu & Adams
+// 2012, eqs. 22-23), as viscosity.laminar.
 // alpha = beta = 0 leaves out the viscosity and delta = 0 the diffusion: the loop is then
 // compiled without them. pressure_form riemann replaces the central pressure and
 // continuity terms by those of a Riemann solver (eight instances per dimension).
@@ -32,7 +38,8 @@ class WeaklyCompressibleFluid final : public Component<D> {
         riemann_(p.string("pressure_form") == "riemann"),
         alpha_(p.number("alpha")),
         beta_(p.number("beta")),
-        delta_(p.number("delta")) {}
+        delta_(p.number("delta")),
+        nu_(p.number("nu")) {}
   void setup(SetupContext<D>& s) override {
     const auto& k = s.constants();
     h_ = k.smoothing_length;
@@ -44,6 +51,7 @@ class WeaklyCompressibleFluid final : public Component<D> {
     exclude_walls_ = !s.walls().particles_in_sums;
     viscous_walls_ = s.walls().viscous_wall_particles;
     viscosity_ = alpha_ > 0 || beta_ > 0;
+    laminar_ = nu_ > 0;
     // Phases of several rest densities (a sediment under water): only the forms in which a
     // neighbour enters by its volume m_j/rho_j are consistent across the interface
     // (Colagrossi & Landrini 2003), and the diffusion acts within a phase (Fourtakas &
@@ -55,6 +63,18 @@ class WeaklyCompressibleFluid final : public Component<D> {
           "\"continuity_form\": \"volume\", \"momentum_form\": \"density_product\" and "
           "\"pressure_form\": \"central\", the forms that take a neighbour by its volume "
           "m_j/rho_j (docs/physics/sediment.md 8.1)");
+    if (laminar_ && viscous_walls_) {
+      // 2 u_w - u~_w of every wall particle, before the rates (as viscosity.laminar).
+      wall_velocity_ =
+          s.particles().add_vector(s.instance_field("viscous_wall_velocity"), s.component_name());
+      auto wall = s.add_stage({.name = "viscous_wall_velocity", .phase = Phase::state});
+      wall_u_ = wall.reads(field::velocity);
+      wall_kind_ = wall.reads(field::kind);
+      uw_out_ = wall.writes(wall_velocity_);
+      wall.run([this](StepContext<D>& c) {
+        no_slip_wall_velocity<D>(c.neighbours, c[wall_kind_], c[wall_u_], c[uw_out_]);
+      });
+    }
     auto st = s.add_stage({.name = "weakly_compressible_fluid", .phase = Phase::rates});
     x_ = st.reads(field::position);
     u_ = st.reads(field::velocity);
@@ -64,6 +84,11 @@ class WeaklyCompressibleFluid final : public Component<D> {
     kind_ = st.reads(field::kind);
     a_ = st.accumulates(field::acceleration);
     drho_ = st.accumulates(field::density_rate);
+    if (laminar_ && viscous_walls_) uw_ = st.reads(wall_velocity_);
+    if (laminar_)
+      // Morris, Fox & Zhu (1997), eq. 23, as viscosity.laminar.
+      s.add_time_step_limit("viscous diffusion",
+                            [this](const ParticleStore<D>&) { return 0.125 * h_ * h_ / nu_; });
     if (phases) {
       phases_ = true;
       rest_ = st.reads(s.particles().find_scalar("rest_density"));
@@ -164,6 +189,8 @@ class WeaklyCompressibleFluid final : public Component<D> {
     const double inv_rho0 = inv_rho0_;
     const double diffusion_coef = 2 * delta_ * h * c0;
     const double alpha_c0 = alpha_ * c0;
+    const double nu = nu_;
+    const Vec<D>* const uw = laminar_ && viscous_walls_ ? c[uw_].data() : nullptr;
     const bool exclude_walls = exclude_walls_, viscous_walls = viscous_walls_,
                volume_continuity = volume_continuity_, density_product = density_product_;
     double* rate = nullptr;
@@ -172,8 +199,11 @@ class WeaklyCompressibleFluid final : public Component<D> {
     // The row of particle i; with WallRows also the rows of the wall particles (the fluid
     // force on them, for rigid bodies), compiled apart so that a scene without bodies
     // runs the loop without them.
-    auto row = [&](std::size_t i, auto wall_rows) {
+    // The laminar term is compiled in only where it acts (nu > 0 and the acceleration
+    // asked for): measured, a run-time test of it in the pair loop costs 2-3 % without it.
+    auto row = [&](std::size_t i, auto wall_rows, auto laminar_term) {
       constexpr bool WallRows = decltype(wall_rows)::value;
+      constexpr bool laminar = decltype(laminar_term)::value && want_force;
       if constexpr (Viscosity && want_force) rate[i] = 0;
       const bool wall_row = WallRows && kind[i] != kFluid;
       if (!WallRows && kind[i] != kFluid) return;
@@ -186,6 +216,10 @@ class WeaklyCompressibleFluid final : public Component<D> {
       double divergence = 0;  // sum_j (m_j or V_j) u_ij . x_ij F_ij
       double diffusion = 0;   // sum_j psi_ij (-F_ij r^2)/(r^2 + eta^2) V_j
       double max_rate = 0;
+      double laminar_sum[D] = {};  // sum_j nu (V_j + m_j/rho_i) F r^2/(r^2 + eta^2) u_ij
+      // The velocity i takes in the laminar term: 2 u_w - u~_w on a wall row.
+      [[maybe_unused]] const Vec<D> ui_laminar = uw && wall_row ? uw[i] : ui;
+      [[maybe_unused]] const double inv_rhoi = 1 / rhoi;
       const KernelRow kv(nl, i);
       const std::size_t k1 = offset[i + 1];
       for (std::size_t k = offset[i]; k < k1; ++k) {
@@ -227,9 +261,15 @@ class WeaklyCompressibleFluid final : public Component<D> {
           if constexpr (want_force)
             coef = density_product ? (pi + p[j]) / (rhoi * rho[j]) : pi_term + p_over_rho2[j];
         }
-        if constexpr (Viscosity || Diffusion) {
+        if constexpr (Viscosity || Diffusion || laminar) {
           const double r2 = xij.squaredNorm();
           const double inv = 1.0 / (r2 + eta2);
+          if constexpr (laminar)
+            if (viscous_walls || !(wall || wall_row)) {
+              const Vec<D>& uj = wall ? uw[j] : u[j];
+              const double scale = nu * (volume[j] + mj * inv_rhoi) * f * r2 * inv;
+              for (int d = 0; d < D; ++d) laminar_sum[d] += scale * (ui_laminar[d] - uj[d]);
+            }
           if constexpr (Viscosity && want_force) {
             if (viscous_walls || !(wall || wall_row)) {
               // A branch on the sign of u_ij . x_ij: measured faster than a branch-free form,
@@ -253,11 +293,11 @@ class WeaklyCompressibleFluid final : public Component<D> {
       }
       if constexpr (WallRows)
         if (wall_row) {  // m_k a_k = -m_k sum_f m_f (...) F_kf x_kf
-          for (int d = 0; d < D; ++d) load[i][d] -= m[i] * force[d];
+          for (int d = 0; d < D; ++d) load[i][d] += m[i] * (laminar_sum[d] - force[d]);
           return;
         }
       if constexpr (want_force) {
-        for (int d = 0; d < D; ++d) a[i][d] -= force[d];
+        for (int d = 0; d < D; ++d) a[i][d] += laminar_sum[d] - force[d];
         if constexpr (Viscosity) rate[i] = max_rate;
       }
       if constexpr (want_density) {
@@ -266,13 +306,24 @@ class WeaklyCompressibleFluid final : public Component<D> {
         drho[i] += rate_i;
       }
     };
+    auto rows = [&](auto wall_rows) {
+      if (laminar_ && want_force)
+        for_each_particle(n, [&](std::size_t i) { row(i, wall_rows, std::true_type{}); });
+      else
+        for_each_particle(n, [&](std::size_t i) { row(i, wall_rows, std::false_type{}); });
+    };
     if (load)
-      for_each_particle(n, [&](std::size_t i) { row(i, std::true_type{}); });
+      rows(std::true_type{});
     else
-      for_each_particle(n, [&](std::size_t i) { row(i, std::false_type{}); });
+      rows(std::false_type{});
   }
   bool volume_continuity_, density_product_, hydrostatic_, riemann_;
-  double alpha_, beta_, delta_;
+  double alpha_, beta_, delta_, nu_;
+  bool laminar_ = false;  // nu > 0
+  VectorField wall_velocity_;
+  Reading<VectorField> wall_u_, uw_;
+  Reading<KindColumn> wall_kind_;
+  Writing<VectorField> uw_out_;
   bool exclude_walls_ = false, viscous_walls_ = true, viscosity_ = false;
   double h_ = 0, c0_ = 0, hydro_ = 0, rho0c0_ = 0, rho0g_ = 0, inv_rho0_ = 0;
   std::vector<double> p_over_rho2_, volume_;
@@ -294,18 +345,20 @@ void register_weakly_compressible(Registry& registry) {
   registry.add_component<WeaklyCompressibleFluid>(
       {"fluid.wcsph",
        "fluid",
-       "continuity, pressure gradient, artificial viscosity and density diffusion in one "
-       "neighbour pass",
-       "seed eqs. (31)-(33); Monaghan (1992); Molteni & Colagrossi (2009); Fourtakas et al. "
-       "(2019); docs/physics/fluid.md 2.12",
+       "continuity, pressure gradient, artificial and laminar viscosity and density diffusion "
+       "in one neighbour pass",
+       "seed eqs. (31)-(33); Monaghan (1992); Morris, Fox & Zhu (1997); Molteni & Colagrossi "
+       "(2009); Fourtakas et al. (2019); docs/physics/fluid.md 2.12",
        "D rho_i/Dt = sum_j m_j u_ij . grad_i W_ij (volume: rho_i sum_j V_j u_ij . grad_i W_ij)\n"
        "  + 2 delta h c0 sum_j psi_ij (x_ji . grad_i W_ij)/(r_ij^2 + 0.01 h^2) V_j  (fluid j; "
        "of i's rest density when there are several)\n"
        "Du_i/Dt = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij + g\n"
        "Pi_ij = (-alpha c0 mu_ij + beta mu_ij^2)/rho_ij for u_ij . x_ij < 0, "
        "mu_ij = h u_ij . x_ij/(r_ij^2 + 0.01 h^2)\n"
+       "nu > 0: Du_i/Dt += nu sum_j (V_j + m_j/rho_i) (x_ij . grad_i W_ij)/(r_ij^2 + 0.01 h^2) "
+       "u_ij (Morris et al. 1997), dt <= 0.125 h^2/nu\n"
        "the same rates as fluid.continuity + fluid.momentum + viscosity.artificial + "
-       "diffusion.density with the same options, to round-off\n"
+       "viscosity.laminar + diffusion.density with the same options, to round-off\n"
        "riemann: Du_i/Dt = -sum_j m_j 2 P*_ij/(rho_i rho_j) grad_i W_ij, 2 P* = p_i + p_j + "
        "rho0 c0 beta (U_L - U_R)+, beta = min(3 (U_L - U_R)+/c0, 1), U_L - U_R = -u_ij.x_ij/r\n"
        "  D rho_i/Dt = rho_i sum_j V_j (u_ij.x_ij + r (p_i - p_j - rho0 g z_ji)/(rho0 c0)) F_ij  "
@@ -319,6 +372,10 @@ void register_weakly_compressible(Registry& registry) {
                "artificial viscosity, linear coefficient (0 with beta = 0: no viscosity)", 0, 1),
         number("beta", 0, "-", "artificial viscosity, quadratic coefficient", 0, 2),
         number("delta", 0.1, "-", "density diffusion coefficient (0: no diffusion)", 0, 1),
+        number("nu", 0, "m^2/s",
+               "laminar kinematic viscosity, as viscosity.laminar's nu (water at 20 C: 1.0e-6; 0: "
+               "none)",
+               0, 1e3),
         choice("diffusion_form", "fourtakas", {"fourtakas", "molteni_colagrossi"},
                "fourtakas: minus the hydrostatic density difference; molteni_colagrossi: "
                "plain"),

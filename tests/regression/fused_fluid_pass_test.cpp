@@ -1,5 +1,5 @@
 // fluid.wcsph gives the rates of fluid.continuity + fluid.momentum + viscosity.artificial
-// + diffusion.density with the same options, to round-off (issue 12).
+// + viscosity.laminar + diffusion.density with the same options, to round-off (issue 12).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +15,7 @@ struct Options {
   double alpha, beta, delta;
   int dimension;
   bool staggered = false;  // the staggered scheme: one evaluation for each rate
+  double nu = 0;           // laminar viscosity (m^2/s)
 };
 
 // A jittered water column of uniform density (not hydrostatic, so that the diffusion
@@ -44,7 +45,8 @@ nlohmann::json scene(const Options& o, bool fused) {
                    {"alpha", o.alpha},
                    {"beta", o.beta},
                    {"delta", o.delta},
-                   {"diffusion_form", o.diffusion}},
+                   {"diffusion_form", o.diffusion},
+                   {"nu", o.nu}},
                   wall};
   } else {
     components = {{{"type", "fluid.continuity"}, {"form", o.continuity}},
@@ -53,6 +55,7 @@ nlohmann::json scene(const Options& o, bool fused) {
     if (o.alpha > 0 || o.beta > 0)
       components.push_back(
           {{"type", "viscosity.artificial"}, {"alpha", o.alpha}, {"beta", o.beta}});
+    if (o.nu > 0) components.push_back({{"type", "viscosity.laminar"}, {"nu", o.nu}});
     if (o.delta > 0)
       components.push_back(
           {{"type", "diffusion.density"}, {"delta", o.delta}, {"form", o.diffusion}});
@@ -139,7 +142,23 @@ INSTANTIATE_TEST_SUITE_P(
                               "no_slip", 0.02, 0, 0.1, 3},
                       // each rate alone, as the staggered scheme asks for them
                       Options{"staggered_2d", "mass", "density_squared", "fourtakas",
-                              "boundary.dummy", "no_slip", 0.02, 0, 0.1, 2, true}),
+                              "boundary.dummy", "no_slip", 0.02, 0, 0.1, 2, true},
+                      // the laminar term (nu = 1e-3 m^2/s, so that it is not lost in the
+                      // others), with no-slip and free-slip wall particles, in 3D, alone
+                      // and as the staggered scheme asks for it
+                      Options{"laminar_no_slip_2d", "mass", "density_squared", "fourtakas",
+                              "boundary.dummy", "no_slip", 0, 0, 0.1, 2, false, 1e-3},
+                      Options{"laminar_free_slip_artificial_2d", "mass", "density_squared",
+                              "fourtakas", "boundary.dummy", "free_slip", 0.02, 0, 0.1, 2, false,
+                              1e-3},
+                      Options{"laminar_only_2d", "mass", "density_squared", "fourtakas",
+                              "boundary.dummy", "no_slip", 0, 0, 0, 2, false, 1e-3},
+                      Options{"laminar_3d", "mass", "density_squared", "fourtakas",
+                              "boundary.dummy", "no_slip", 0, 0, 0.1, 3, false, 1e-3},
+                      Options{"laminar_staggered_2d", "mass", "density_squared", "fourtakas",
+                              "boundary.dummy", "no_slip", 0, 0, 0.1, 2, true, 1e-3},
+                      Options{"laminar_ghost_walls_2d", "mass", "density_squared", "fourtakas",
+                              "boundary.ghost", "", 0, 0, 0.1, 2, false, 1e-3}),
     [](const auto& info) { return info.param.name; });
 
 }  // namespace

@@ -248,10 +248,15 @@ TEST(RigidBody, SinkingBoxComesToRestOnTheBedWithoutPenetrating) {
 // the fluid's momentum plus M V stays what it was, to the probes' 10 digits; with dummy
 // walls (the pair terms of fluid.wcsph) and with repulsive walls (their own wall force).
 TEST(RigidBody, FluidAndBodyMomentumIsConserved) {
-  for (const char* walls : {"boundary.dummy", "boundary.repulsive"}) {
-    SCOPED_TRACE(walls);
+  // The third case adds fluid.wcsph's laminar term (nu = 1e-5 m^2/s, no-slip wall
+  // particles): the body takes its reaction on the wall rows as it takes the others.
+  for (const auto& [walls, nu] :
+       {std::pair{"boundary.dummy", 0.0}, std::pair{"boundary.repulsive", 0.0},
+        std::pair{"boundary.dummy", 1e-5}}) {
+    SCOPED_TRACE(std::string(walls) + ", nu " + std::to_string(nu));
     nlohmann::json json = test::shipped_scene("floating_box2d.json");
     json["components"][1] = {{"type", walls}};
+    if (nu > 0) json["components"][0]["nu"] = nu;
     if (std::string(walls) == "boundary.repulsive") json["components"][1]["strength"] = 0.5;
     json["fluid"]["gravity"] = {0, 0};
     json["fluid"]["expected_speed"] = 0.5;
@@ -301,20 +306,20 @@ TEST(RigidBody, FluidAndBodyMomentumIsConservedWithGhostWalls) {
   json["fluid"]["gravity"] = {0, 0};
   json["fluid"]["expected_speed"] = 0.5;
   json["domain"] = {{"min", {-0.2, -0.2}}, {"max", {1.4, 1.4}}};
-  json["geometry"] = {{{"type", "fluid_box"},
-                       {"name", "water"},
-                       {"min", {0.2, 0.2}},
-                       {"max", {1.0, 1.0}},
-                       {"hydrostatic", false}},
-                      {{"type", "wall_box"}, {"name", "tank"}, {"min", {0, 0}}, {"max", {1.2, 1.2}}},
-                      {{"type", "wall_block"},
-                       {"name", "box"},
-                       {"min", {0.5, 0.5}},
-                       {"max", {0.7, 0.7}},
-                       {"displaces_fluid", true}}};
-  json["components"][2] = {{"type", "body.rigid"},    {"object", "box"},
-                           {"density", 1000},         {"velocity", {0.2, 0.1}},
-                           {"angular_velocity", 1.0}, {"interval", 0.0}};
+  json["geometry"] = {
+      {{"type", "fluid_box"},
+       {"name", "water"},
+       {"min", {0.2, 0.2}},
+       {"max", {1.0, 1.0}},
+       {"hydrostatic", false}},
+      {{"type", "wall_box"}, {"name", "tank"}, {"min", {0, 0}}, {"max", {1.2, 1.2}}},
+      {{"type", "wall_block"},
+       {"name", "box"},
+       {"min", {0.5, 0.5}},
+       {"max", {0.7, 0.7}},
+       {"displaces_fluid", true}}};
+  json["components"][2] = {{"type", "body.rigid"},   {"object", "box"},         {"density", 1000},
+                           {"velocity", {0.2, 0.1}}, {"angular_velocity", 1.0}, {"interval", 0.0}};
   json["probes"] = {{{"type", "probe.conservation"}, {"name", "conservation"}, {"interval", 0.0}}};
   json["run"]["end_time"] = 0.5;
   json = faster(json);
@@ -329,8 +334,8 @@ TEST(RigidBody, FluidAndBodyMomentumIsConservedWithGhostWalls) {
     worst = std::max({worst, std::abs(f["px"][i] + M * b["vx"][i] - f["px"][0] - M * b["vx"][0]),
                       std::abs(f["py"][i] + M * b["vy"][i] - f["py"][0] - M * b["vy"][0])});
     exchanged = std::max(exchanged, std::abs(M * (b["vx"][i] - b["vx"][0])));
-    clearance = std::min({clearance, f["min_x"][i], f["min_y"][i], 1.2 - f["max_x"][i],
-                          1.2 - f["max_y"][i]});
+    clearance = std::min(
+        {clearance, f["min_x"][i], f["min_y"][i], 1.2 - f["max_x"][i], 1.2 - f["max_y"][i]});
   }
   ASSERT_GT(clearance, support) << "the water reached the tank's walls: their forces act";
   EXPECT_GT(exchanged, 0.1 * M * 0.2) << "the fluid barely slowed the body: no exchange to test";
