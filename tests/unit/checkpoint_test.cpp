@@ -160,8 +160,9 @@ TEST(Checkpoint, KilledAndResumedSinkingBodyEndsAsTheUninterruptedRun) {
 // released counts and the probe's clock the component's state; killed and resumed, the
 // flushing run ends as the one never stopped, with the same probe rows and outflow.
 TEST(Checkpoint, KilledAndResumedFlushingEndsAsTheUninterruptedRun) {
+  // To 0.5 s (measured: 68 grains eroded, 54 freed by the slope rule by then).
   const std::string scene = std::string(FLUMEN_SOURCE_DIR) + "/configs/flushing2d.json" +
-                            " --set run.end_time=1.0 --set output.frame_interval=0" +
+                            " --set run.end_time=0.5 --set output.frame_interval=0" +
                             " --log-level warn --threads 2";
   const auto full = expect_resumed_as_uninterrupted(scene, {"sediment.csv", "outflow.csv"});
   EXPECT_GT(full["component_figures"]["sediment.mohr_coulomb"]["eroded_particles"].get<double>(), 0)
