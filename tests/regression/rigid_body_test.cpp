@@ -343,8 +343,9 @@ TEST(RigidBody, FluidAndBodyMomentumIsConservedWithGhostWalls) {
 }
 
 // 3D, six degrees of freedom (docs/physics/coupling.md 7.4): the shipped cube (a = 0.24 m, density
-// 500, a/dp = 6) floats at its draft D = a/2 within 2 % over its second second, with the
-// fluid force within 1 % of its weight; upright it has GM = a/4 + a/6 - a/2 = -a/12 < 0,
+// 500, a/dp = 6) floats at its draft D = a/2 within 2 % from 0.75 s to 1.5 s, with the
+// fluid force within 1 % of its weight (measured 2026-12-22: -1.32 %, +0.03 %; over the
+// second second of a 2 s run -1.41 %, -0.03 %); upright it has GM = a/4 + a/6 - a/2 = -a/12 < 0,
 // so released 10 degrees tilted about y it turns further, to swing about its stable
 // position with an edge down (45 degrees: the mean tilt from 0.75 s to 1.5 s within 10
 // degrees of it), without capsizing.
@@ -352,13 +353,13 @@ TEST(RigidBody, FloatingCubeHasItsArchimedesDraftAndTurnsAsItsMetacentricHeightS
   const double a = 0.24, M = 500 * a * a * a, D = M / (kRho * a * a), surface = 0.4;
   {
     auto json = faster(test::shipped_scene("floating_cube3d.json"));
-    json["run"]["end_time"] = 2.0;
+    json["run"]["end_time"] = 1.5;
     const test::TempDir dir;
     run_scene(json, dir);
     const Table b = body_probe(dir, "cube");
-    const double draft = surface - (mean(b, "z", 1.0, 2.0) - a / 2);
+    const double draft = surface - (mean(b, "z", 0.75, 1.5) - a / 2);
     EXPECT_NEAR(draft, D, 0.02 * D) << "draft " << draft << " m, Archimedes " << D << " m";
-    const double fz = mean(b, "fz", 1.0, 2.0);
+    const double fz = mean(b, "fz", 0.75, 1.5);
     EXPECT_NEAR(fz, M * kG, 0.01 * M * kG) << "fluid force " << fz << " N, weight " << M * kG;
   }
   {
