@@ -373,8 +373,8 @@ void register_weakly_compressible(Registry& registry) {
         number("beta", 0, "-", "artificial viscosity, quadratic coefficient", 0, 2),
         number("delta", 0.1, "-", "density diffusion coefficient (0: no diffusion)", 0, 1),
         number("nu", 0, "m^2/s",
-               "laminar kinematic viscosity, as viscosity.laminar's nu (water at 20 C: 1.0e-6; 0: "
-               "none)",
+               "laminar kinematic viscosity, in place of viscosity.laminar (not beside it: "
+               "both would write the no-slip wall velocity); water at 20 C: 1.0e-6; 0: none",
                0, 1e3),
         choice("diffusion_form", "fourtakas", {"fourtakas", "molteni_colagrossi"},
                "fourtakas: minus the hydrostatic density difference; molteni_colagrossi: "

@@ -150,13 +150,17 @@ void expect_biesel_height(const FlumeRun& r, double height, double tolerance, co
 }
 
 // Piston, kd = 1.0 (T = 1.6254 s, H = 0.06 m, H/L = 0.019, H/dp = 1.2, d/dp = 10) for 30
-// periods in a flume with a damping zone of 1.5 wavelengths from x = 5 m; one run (ctest
-// runs each test in a process of its own) for five checks.
+// periods in a flume with a damping zone of one wavelength (5-8.2 m); one run (ctest runs
+// each test in a process of its own) for five checks. Measured 2026-12-22 against the
+// shipped zone of 1.5 wavelengths (5-9.7 m): R = 0.020 against 0.018, k -1.80 % against
+// -2.02 %, H1/H at 2, 3, 4 d 0.997, 0.995, 0.982 against 0.981, 0.971, 0.978, largest
+// mean-level offset 1.79 against 2.01 mm; 67 s against 80 s on one core.
 TEST(WaveFlume, PistonKd1Over30Periods) {
   Flume f;
   const double xr = 2.0 + kPi / 8;  // 2 m + L/4: the reflection pair with 2 m
   f.gauges = {1.0, 1.5, 2.0, xr, 4.0};
   f.end_time = 30 * f.period;
+  f.zone_end = 8.2;
   const FlumeRun r = run_flume(f);
   const double T = f.period;
 
