@@ -40,7 +40,8 @@ struct Flume {
   double period = 1.6254, height = 0.06;
   int order = 1;
   double dp = 0.05;
-  double zone_start = 5, zone_end = 9.7;
+  // The damping zone: one wavelength at kd = 1 (the shipped scene's 5-9.7 m is 1.5).
+  double zone_start = 5, zone_end = 8.2;
   std::vector<double> gauges;
   double end_time = 16;
   std::string walls = "boundary.dummy";  // ghost and semi-analytic: one marker layer
@@ -160,7 +161,6 @@ TEST(WaveFlume, PistonKd1Over30Periods) {
   const double xr = 2.0 + kPi / 8;  // 2 m + L/4: the reflection pair with 2 m
   f.gauges = {1.0, 1.5, 2.0, xr, 4.0};
   f.end_time = 30 * f.period;
-  f.zone_end = 8.2;
   const FlumeRun r = run_flume(f);
   const double T = f.period;
 
@@ -232,6 +232,7 @@ TEST(WaveFlume, PistonKd2HeightMatchesBiesel) {
 }
 
 // Flap hinged at the bed, kd = 1.0, H = 0.06 m (stroke at the still-water level S0 = H/0.528).
+// Measured 2026-12-22 with one wavelength of damping: H1/H = 0.985, 1.003, 0.994 at 2, 3, 4 d.
 TEST(WaveFlume, FlapKd1HeightMatchesBiesel) {
   Flume f;
   f.paddle = "wavemaker.flap";
@@ -275,6 +276,9 @@ TEST(WaveFlume, SecondOrderPaddleSuppressesTheFreeSecondHarmonic) {
   for (int order : {1, 2}) {
     Flume f;
     f.height = 0.1, f.order = order;
+    // The shipped zone of 1.5 wavelengths: with one (8.2 m) the reflected second harmonic
+    // blurs the split (measured: free 2.55 and 1.43 mm).
+    f.zone_end = 9.7;
     f.gauges = xs;
     const double w2 = 2 * 2 * kPi / f.period, k2 = wave_number(w2), cg2 = group_velocity(w2, k2);
     // The free second harmonic travels at its own, slower group velocity.
