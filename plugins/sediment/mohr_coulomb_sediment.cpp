@@ -54,10 +54,16 @@ class MohrCoulombSediment final : public Component<D> {
         yield_release_(p.string("release") == "yield"),
         held_rigid_(p.string("rigid_regime") == "held"),
         avalanche_(p.boolean("avalanche")),
+        coulomb_bed_(p.string("bed_friction") == "coulomb"),
         overburden_(p.boolean("overburden_floor")),
         slope_correction_(p.boolean("slope_correction")),
         probe_name_(p.string("probe")) {
     clock_.interval = p.number("probe_interval");
+    if (coulomb_bed_ && !(tan_phi_ > 0))
+      throw InputError(
+          "\"bed_friction\": \"coulomb\" (the default) needs a friction angle above 0: with "
+          "phi = 0 grains on the bed would slide without friction; give \"bed_friction\": "
+          "\"viscous\" for a material without friction (a Bingham plastic, no-slip at walls)");
     if (held_rigid_ && !yield_release_)
       throw InputError(
           "\"rigid_regime\": \"held\" acts on particles freed by the slide test: give it "
@@ -417,15 +423,18 @@ class MohrCoulombSediment final : public Component<D> {
     const auto& nl = c.neighbours;
     const double eta2 = 0.01 * h_ * h_;
     viscous_.resize(c.size());
+    bed_viscous_.resize(c.size());
     for_each_particle(c.size(), [&](std::size_t i) {
       viscous_[i].setZero();
+      bed_viscous_[i].setZero();
       if (kind[i] != kFluid) return;
       const bool sed_i = regime[i] != kWater;
-      Vec<D> sum = Vec<D>::Zero();
+      Vec<D> sum = Vec<D>::Zero(), bed = Vec<D>::Zero();
       const KernelRow kv(nl, i);
       for (std::size_t q = nl.begin(i); q < nl.end(i); ++q) {
         const std::uint32_t j = nl.j[q];
         const bool wall = kind[j] != kFluid;
+        const Vec<D> before = sum;
         double mu_j;
         if (wall) {
           if (!sed_i || !viscous_walls_) continue;
@@ -448,8 +457,10 @@ class MohrCoulombSediment final : public Component<D> {
                  (wall ? Vec<D>((1 + rho[i] * rho[i] / (rho[j] * rho[j])) * Si_x)
                        : Vec<D>(Si_x + plastic_stress_[j] * xij));
         }
+        if (wall || regime[j] == kFixed) bed += sum - before;
       }
       viscous_[i] = sum;
+      bed_viscous_[i] = bed;
       a[i] += sum;
     });
   }
@@ -519,6 +530,10 @@ class MohrCoulombSediment final : public Component<D> {
           regime[i] = kMobile;
           ++released;
         }
+      } else if (coulomb_bed_ && rests_on_bed(c, i) && coulomb_friction(c, i, pressure_part)) {
+        // stopped by Coulomb friction on the bed: deposited where the bed is not steeper
+        // than phi (on a steeper face it stays mobile, at rest while the friction holds it)
+        if (!(avalanche_ && bed_slope(column_[i], x) > tan_phi_)) regime[i] = kFixed;
       } else if (yield_release_) {
         if (rigid && !slides && (held_rigid_ || u[i].norm() < rest_speed_)) regime[i] = kFixed;
       } else if (rigid && rests_on_bed(c, i) &&
@@ -530,6 +545,40 @@ class MohrCoulombSediment final : public Component<D> {
     eroded_ += eroded;
     released_ += released;
     avalanched_ += avalanched;
+  }
+
+  // bed_friction coulomb: a mobile grain resting on the bed is held back by Coulomb friction
+  // instead of the viscous drag of its bed pairs (fixed sediment and wall neighbours). The
+  // friction, at most F = tan(phi) N with N = a_c . n the normal support (n the upward normal
+  // of the bed-surface fit, a_c = a_p + (rho_w/rho_i) g the contact part of the pressure
+  // acceleration a_p, without the pore water's buoyancy), opposes the trial velocity v = u +
+  // a0 dt of the acceleration a0 without the bed pairs' drag, and stops the grain when |v| <=
+  // F dt: the implicit update of a frictional contact (Cundall & Strack 1979, Geotechnique
+  // 29:47). A block on a plane of slope beta then slides when tan(beta) > tan(phi). Returns
+  // true when the grain is stopped (the caller deposits it where the bed is not steeper).
+  bool coulomb_friction(const StepContext<D>& c, std::size_t i, const Vec<D>& pressure_part) {
+    const auto a = c[a_fix_];
+    const auto u = c[u_fix_];
+    const auto x = c[x_];
+    const auto rho = c[rho_];
+    if (!(c.dt > 0)) return false;  // the evaluation before the first step
+    const double buoyancy = pore_pressure_ ? rho_w_ / rho[i] : 0.0;
+    // the normal support: the contact acceleration along the bed's upward normal (-grad z, 1)
+    const Gradient g = bed_gradient(column_[i], x);
+    Vec<D> normal;
+    normal.template head<D - 1>() = -g;
+    normal[D - 1] = 1;
+    normal.normalize();
+    const double support = std::max(0.0, (pressure_part + buoyancy * gravity_).dot(normal));
+    const double friction = tan_phi_ * support;
+    const Vec<D> a0 = a[i] - bed_viscous_[i];
+    const Vec<D> v = u[i] + c.dt * a0;
+    if (v.norm() <= friction * c.dt) {
+      a[i] = -u[i] / c.dt;
+      return true;
+    }
+    a[i] = a0 - friction * v.normalized();
+    return false;
   }
 
   // True when a fixed sediment particle or a wall particle lies within 1.5 dp of i and
@@ -563,7 +612,7 @@ class MohrCoulombSediment final : public Component<D> {
 
   double tan_phi_, friction_angle_, cohesion_, d50_, porosity_, mu_max_, mu_water_, rest_speed_;
   bool erosion_, pore_pressure_, harmonic_, stress_divergence_, yield_release_, held_rigid_,
-      avalanche_, overburden_, slope_correction_;
+      avalanche_, coulomb_bed_, overburden_, slope_correction_;
   std::string probe_name_;
   SampleClock clock_;
   int probe_ = -1;
@@ -579,8 +628,9 @@ class MohrCoulombSediment final : public Component<D> {
   std::vector<double> floor_;    // the highest wall particle of each column
   std::vector<double> surface_;  // the bed surface of each column at the last step (NaN: bare)
   double front_ = -INFINITY, base_ = INFINITY;  // the sediment's reach along x_0 and its base
-  std::vector<Vec<D>> viscous_;                 // the viscous part of each particle's acceleration
-  std::vector<Matrix> plastic_stress_;          // 2 (mu - mu_w) e'/rho^2 (stress_divergence)
+  std::vector<Vec<D>> bed_viscous_;     // the part of viscous_ from fixed and wall neighbours
+  std::vector<Vec<D>> viscous_;         // the viscous part of each particle's acceleration
+  std::vector<Matrix> plastic_stress_;  // 2 (mu - mu_w) e'/rho^2 (stress_divergence)
   ScalarField regime_, viscosity_, shear_rate_, effective_;
   VectorField wall_velocity_;
   Reading<VectorField> uw_;
@@ -650,6 +700,11 @@ FLUMEN_PLUGIN(flumen_sediment, registry) {
         boolean("avalanche", true,
                 "the top particle of a column is freed where the bed surface (a line through "
                 "the column tops within 3 dp) is steeper than phi: the angle of repose"),
+        choice("bed_friction", "coulomb", {"coulomb", "viscous"},
+               "how a mobile grain resting on the fixed bed or a wall is held back: coulomb, by "
+               "Coulomb friction, at most tan(phi) times its normal support, in place of the "
+               "viscous drag of its bed pairs (needs phi > 0); viscous, by that drag alone (at "
+               "mu_max when rigid: the slump then depends on mu_max and dp)"),
         boolean("slope_correction", true,
                 "the critical Shields number on a sloping bed is k theta_c (Seminara et al. 2002, "
                 "lift neglected): k = sin(phi - beta)/sin(phi) for a bed falling at beta along "

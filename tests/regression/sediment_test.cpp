@@ -235,18 +235,15 @@ TEST(Sediment, DrySlopeGentlerThanPhiStays) {
 }
 
 // Submerged granular slopes (the shipped sediment_slope_submerged2d.json, 10 s under 0.3 m of
-// still water, the pore pressure hydrostatic; check 2), at dp = 0.02 m (H/10) with mu_max =
-// 300 Pa s: the one setting of the study docs/studies/sediment_slope at H/10 that comes within
-// 3 deg of phi (29.0 deg; 10 Pa s and the default over-slump to 22 and 26 deg), and the one a
-// CI run affords (the scene's own H/20 takes 5.5-6.5 min a run). The freed grains' drag per
-// unit mass grows as mu_max/dp^2, so mu_max is chosen with dp: docs/validation/sediment.md.
+// still water, the pore pressure hydrostatic; check 2), at dp = 0.02 m (H/10) with the
+// scene's own mu_max (the default h rho_w c0/8): the one resolution a CI run affords (the
+// scene's H/20 takes 4.5-6.5 min a run; it ends at 32.8 deg: docs/validation/sediment.md).
 // On the coarse lattice the faces as built are within 2.5 deg and the fit over the 5-7
-// columns of its window resolves 1.5 deg (measured: 40 deg as built 38.2, ended 29.0; 25 deg
-// as built 24.0, ended 25.0, one grain freed and every grain within dp/2).
+// columns of its window resolves 1.5 deg (measured: 40 deg as built 38.2, ended 30.4; 25 deg
+// as built 24.0, ended 25.0).
 nlohmann::json submerged_slope_at_h10() {
   auto json = test::shipped_scene("sediment_slope_submerged2d.json");
   json["discretisation"]["spacing"] = 0.02;
-  json["components"][1]["viscosity_limit"] = 300;
   return json;
 }
 TEST(Sediment, SubmergedSlopeSteeperThanPhiSlumpsToPhi) {

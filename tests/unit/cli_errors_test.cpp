@@ -225,6 +225,11 @@ TEST(CliErrors, SedimentWithoutItsPrerequisitesIsRefused) {
                scene + ":/geometry/0/phase");
   expect_error(run_flumen("plan " + scene + " --set components.1.friction_angle=75"),
                scene + ":/components/1/friction_angle");
+  // Coulomb bed friction (the default) with phi = 0 would hold nothing.
+  expect_error(run_flumen("plan " + scene + " --set components.1.friction_angle=0"),
+               scene +
+                   ":/components/1: \"bed_friction\": \"coulomb\" (the default) needs a "
+                   "friction angle above 0");
   // The held rigid regime acts only on particles freed by the slide test (c0 raised: the
   // scene's 10 m/s draws eos.tait's warning, a line before the error).
   const std::string column = std::string(FLUMEN_SOURCE_DIR) + "/configs/column_collapse2d.json";

@@ -35,11 +35,10 @@ run slope25 sediment_slope2d.json --set "geometry.0.points=[0,0,0.4289,0,0,0.2]"
 run slope40_submerged sediment_slope_submerged2d.json
 run slope25_submerged sediment_slope_submerged2d.json --set "geometry.0.points=[0,0,0.4289,0,0,0.2]" \
   --set "geometry.1.points=[0,0.2,0.4289,0,0.8,0,0.8,0.3,0,0.3]"
-# The submerged slopes of the test, at H/10 with mu_max = 300 Pa s.
-run slope40_submerged_H10 sediment_slope_submerged2d.json --set discretisation.spacing=0.02 \
-  --set components.1.viscosity_limit=300
+# The submerged slopes of the test, at H/10.
+run slope40_submerged_H10 sediment_slope_submerged2d.json --set discretisation.spacing=0.02
 run slope25_submerged_H10 sediment_slope_submerged2d.json --set discretisation.spacing=0.02 \
-  --set components.1.viscosity_limit=300 --set "geometry.0.points=[0,0,0.4289,0,0,0.2]" \
+  --set "geometry.0.points=[0,0,0.4289,0,0,0.2]" \
   --set "geometry.1.points=[0,0.2,0.4289,0,0.8,0,0.8,0.3,0,0.3]"
 run collapse_a0.5 column_collapse2d.json --set "geometry.0.max=[0.4,0.2]"
 run collapse_a1 column_collapse2d.json
