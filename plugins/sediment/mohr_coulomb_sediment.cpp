@@ -572,13 +572,10 @@ class MohrCoulombSediment final : public Component<D> {
     const double support = std::max(0.0, (pressure_part + buoyancy * gravity_).dot(normal));
     const double friction = tan_phi_ * support;
     const Vec<D> a0 = a[i] - bed_viscous_[i];
-    const Vec<D> v = u[i] + c.dt * a0;
-    if (v.norm() <= friction * c.dt) {
-      a[i] = -u[i] / c.dt;
-      return true;
-    }
-    a[i] = a0 - friction * v.normalized();
-    return false;
+    Vec<D> contact;
+    const bool stopped = coulomb_contact(Vec<D>(u[i]), a0, friction, c.dt, contact);
+    a[i] = contact;
+    return stopped;
   }
 
   // True when a fixed sediment particle or a wall particle lies within 1.5 dp of i and

@@ -51,4 +51,23 @@ double shields_number(double friction_velocity, double grain_density, double wat
 // smooth to rough; van Rijn 1993), by fixed-point iteration; 0 for U = 0. Requires z > z0.
 double friction_velocity(double speed, double height, double kinematic_viscosity, double roughness);
 
+// The implicit update of a frictional contact, as for discrete-element contacts (Cundall &
+// Strack 1979, Geotechnique 29:47): a particle of velocity u (m/s) whose other forces give it
+// the acceleration a0 (m/s^2) is held by a friction of at most `friction` (m/s^2: tan(phi)
+// times its normal support) opposing its trial velocity v = u + a0 dt. When |v| <= friction
+// dt the friction stops it within the step: a = -u/dt, and the result is true. Otherwise it
+// slides, a = a0 - friction v/|v|. A block at rest on a plane of slope beta (a0 = g sin beta
+// along it, friction tan(phi) g cos beta) so stays when beta <= phi and otherwise slides at
+// g (sin beta - tan(phi) cos beta). Vector: an Eigen vector (norm, normalized).
+template <class Vector>
+bool coulomb_contact(const Vector& u, const Vector& a0, double friction, double dt, Vector& a) {
+  const Vector v = u + dt * a0;
+  if (v.norm() <= friction * dt) {
+    a = -u / dt;
+    return true;
+  }
+  a = a0 - friction * v.normalized();
+  return false;
+}
+
 }  // namespace flumen::sediment

@@ -117,5 +117,48 @@ TEST(SedimentModel, FrictionVelocityInvertsTheLogLaw) {
   EXPECT_EQ(friction_velocity(0, z, nu, ks), 0);
 }
 
+// Coulomb's block on an inclined plane (bed_friction coulomb): at rest on a plane of slope
+// beta, with gravity's part g sin(beta) along it and the friction tan(phi) g cos(beta), the
+// block stays (a = 0) for beta below phi and slides at exactly g (sin(beta) - tan(phi)
+// cos(beta)) above it, in plane coordinates (x down the slope, y along the normal).
+TEST(SedimentModel, CoulombContactHoldsABlockBelowPhiAndSlidesItAbove) {
+  const double g = 9.81, tan_phi = std::tan(30 * kDeg), dt = 1e-3;
+  for (const double beta : {10.0, 25.0, 29.9, 30.1, 35.0, 40.0}) {
+    const Eigen::Vector2d a0(g * std::sin(beta * kDeg), 0), u = Eigen::Vector2d::Zero();
+    Eigen::Vector2d a;
+    const bool stopped = coulomb_contact(u, a0, tan_phi * g * std::cos(beta * kDeg), dt, a);
+    EXPECT_EQ(stopped, beta < 30) << beta;
+    const double expected =
+        beta < 30 ? 0 : g * (std::sin(beta * kDeg) - tan_phi * std::cos(beta * kDeg));
+    EXPECT_NEAR(a.x(), expected, 1e-12) << beta;
+    EXPECT_EQ(a.y(), 0) << beta;
+  }
+}
+
+// A block sliding at u0 on a flat bed decelerates at mu g (mu = tan phi) and stops at t =
+// u0/(mu g) after s = u0^2/(2 mu g), with a symplectic Euler step of dt: within one step of
+// that time and within u0 dt of that distance; it never moves backwards and, once stopped,
+// stays.
+TEST(SedimentModel, CoulombContactStopsASlidingBlockAtTheCoulombDistance) {
+  const double g = 9.81, mu = std::tan(30 * kDeg), dt = 1e-3, u0 = 1.0;
+  Eigen::Vector3d x = Eigen::Vector3d::Zero(), u(u0 * 0.6, u0 * 0.8, 0), a;
+  const Eigen::Vector3d direction = u.normalized();
+  double t = 0, stopped_at = -1;
+  for (int step = 0; step < 1000; ++step) {
+    const bool stopped = coulomb_contact(u, Eigen::Vector3d::Zero().eval(), mu * g, dt, a);
+    u += dt * a;
+    x += dt * u;
+    t += dt;
+    ASSERT_GE(u.dot(direction), -1e-15) << "moved backwards at t = " << t;
+    if (stopped && stopped_at < 0) stopped_at = t;
+    if (stopped_at >= 0) {
+      ASSERT_LT(u.norm(), 1e-15) << "moved again at t = " << t;
+    }
+  }
+  EXPECT_NEAR(stopped_at, u0 / (mu * g), dt);
+  EXPECT_NEAR(x.norm(), u0 * u0 / (2 * mu * g), u0 * dt);
+  EXPECT_NEAR(x.normalized().dot(direction), 1, 1e-12);
+}
+
 }  // namespace
 }  // namespace flumen::sediment
