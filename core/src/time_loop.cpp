@@ -344,10 +344,11 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
   const std::string checkpoint = (fs::path(out) / "checkpoint.bin").string();
   std::unique_ptr<OutputFolderLock> lock;
   if (options.write_output) {
-    const auto make_folder = [&out](const fs::path& folder) {
+    const auto make_folder = [](const fs::path& folder) {
       std::error_code ec;
       fs::create_directories(folder, ec);
-      if (ec) throw InputError(out + ": cannot create output directory: " + ec.message());
+      if (ec)
+        throw InputError(folder.string() + ": cannot create output directory: " + ec.message());
     };
     make_folder(out);
     lock = std::make_unique<OutputFolderLock>(out);

@@ -281,6 +281,11 @@ class MohrCoulombSediment final : public Component<D> {
   double bed_slope(long col, std::span<const Vec<D>> x) const {
     return bed_gradient(col, x).norm();
   }
+  // With `avalanche`: the bed at column `col` is steeper than the angle of repose, where a
+  // column's top is freed and no mobile particle is deposited.
+  bool steeper_than_repose(long col, std::span<const Vec<D>> x) const {
+    return avalanche_ && bed_slope(col, x) > tan_phi_;
+  }
   // theta_c/theta_c0 (docs/physics/sediment.md 8.3) at column `col` under a flow of
   // velocity `flow`: the bed's slopes along and across the flow's horizontal direction.
   double slope_factor(long col, std::span<const Vec<D>> x, const Vec<D>& flow) const {
@@ -423,10 +428,10 @@ class MohrCoulombSediment final : public Component<D> {
     const auto& nl = c.neighbours;
     const double eta2 = 0.01 * h_ * h_;
     viscous_.resize(c.size());
-    bed_viscous_.resize(c.size());
+    if (coulomb_bed_) bed_viscous_.resize(c.size());
     for_each_particle(c.size(), [&](std::size_t i) {
       viscous_[i].setZero();
-      bed_viscous_[i].setZero();
+      if (coulomb_bed_) bed_viscous_[i].setZero();
       if (kind[i] != kFluid) return;
       const bool sed_i = regime[i] != kWater;
       Vec<D> sum = Vec<D>::Zero(), bed = Vec<D>::Zero();
@@ -457,10 +462,10 @@ class MohrCoulombSediment final : public Component<D> {
                  (wall ? Vec<D>((1 + rho[i] * rho[i] / (rho[j] * rho[j])) * Si_x)
                        : Vec<D>(Si_x + plastic_stress_[j] * xij));
         }
-        if (wall || regime[j] == kFixed) bed += sum - before;
+        if (coulomb_bed_ && (wall || regime[j] == kFixed)) bed += sum - before;
       }
       viscous_[i] = sum;
-      bed_viscous_[i] = bed;
+      if (coulomb_bed_) bed_viscous_[i] = bed;
       a[i] += sum;
     });
   }
@@ -498,7 +503,7 @@ class MohrCoulombSediment final : public Component<D> {
         const bool surface = top_[column_[i]] == long(i);
         // The angle of repose: the top of a column on a face steeper than phi slides off
         // (Mohr-Coulomb's infinite slope of cohesionless material, beta > phi).
-        if (!release && avalanche_ && surface && bed_slope(column_[i], x) > tan_phi_) {
+        if (!release && surface && steeper_than_repose(column_[i], x)) {
           release = true;
           ++avalanched;
         }
@@ -533,11 +538,10 @@ class MohrCoulombSediment final : public Component<D> {
       } else if (coulomb_bed_ && rests_on_bed(c, i) && coulomb_friction(c, i, pressure_part)) {
         // stopped by Coulomb friction on the bed: deposited where the bed is not steeper
         // than phi (on a steeper face it stays mobile, at rest while the friction holds it)
-        if (!(avalanche_ && bed_slope(column_[i], x) > tan_phi_)) regime[i] = kFixed;
+        if (!steeper_than_repose(column_[i], x)) regime[i] = kFixed;
       } else if (yield_release_) {
         if (rigid && !slides && (held_rigid_ || u[i].norm() < rest_speed_)) regime[i] = kFixed;
-      } else if (rigid && rests_on_bed(c, i) &&
-                 !(avalanche_ && bed_slope(column_[i], x) > tan_phi_)) {
+      } else if (rigid && rests_on_bed(c, i) && !steeper_than_repose(column_[i], x)) {
         regime[i] = kFixed;  // deposited: in the rigid regime on the fixed bed or a wall,
       }                      // where the bed is not steeper than phi
       if (regime[i] == kFixed) a[i].setZero(), u[i].setZero();
