@@ -168,25 +168,31 @@ class WeaklyCompressibleFluid final : public Component<D> {
     const double* const rest = phases_ ? c[rest_].data() : nullptr;  // rho_k, or none
     Vec<D>* const a = c[a_].data();
     double* const drho = c[drho_].data();
-    const auto& nl = c.neighbours;
+    const NeighbourList* const list = &c.neighbours;  // a pointer: the row copies its captures
+    const auto& nl = *list;
     const std::uint32_t* const offset = nl.offset.data();
     const std::uint32_t* const pair_j = nl.j.data();
     const double* const pair_x = nl.frozen.data();
     const std::uint8_t* const image = nl.image.empty() ? nullptr : nl.image.data();
-    const auto& shift = nl.shift;
+    const auto* const shift = nl.shift.data();
     const std::size_t n = c.size();
-    // Per particle once: p/rho^2 and V = m/rho (capacity kept between evaluations).
+    // Per particle once: p/rho^2, V = m/rho and 1/rho (capacity kept between evaluations),
+    // so that the pair loop multiplies where it would divide.
     p_over_rho2_.resize(n);
     volume_.resize(n);
+    inv_rho_.resize(n);
     double* const p_over_rho2 = p_over_rho2_.data();
     double* const volume = volume_.data();
+    double* const inv_rho = inv_rho_.data();
     for_each_particle(n, [&](std::size_t i) {
-      p_over_rho2[i] = p[i] / (rho[i] * rho[i]);
-      volume[i] = m[i] / rho[i];
+      inv_rho[i] = 1 / rho[i];
+      p_over_rho2[i] = p[i] * inv_rho[i] * inv_rho[i];
+      volume[i] = m[i] * inv_rho[i];
     });
     const double h = h_, c0 = c0_, beta = beta_, hydro = hydro_, rho0c0 = rho0c0_, rho0g = rho0g_;
     const double eta2 = 0.01 * h * h;
     const double inv_rho0 = inv_rho0_;
+    const double three_over_c0 = 3 / c0, inv_rho0c0 = 1 / rho0c0;
     const double diffusion_coef = 2 * delta_ * h * c0;
     const double alpha_c0 = alpha_ * c0;
     const double nu = nu_;
@@ -201,7 +207,9 @@ class WeaklyCompressibleFluid final : public Component<D> {
     // runs the loop without them.
     // The laminar term is compiled in only where it acts (nu > 0 and the acceleration
     // asked for): measured, a run-time test of it in the pair loop costs 2-3 % without it.
-    auto row = [&](std::size_t i, auto wall_rows, auto laminar_term) {
+    // Captured by value: the pair loop then reads its inputs from registers or the stack,
+    // not through a reference each pair (GCC 12 reloaded them for every pair; about 2 %).
+    auto row = [=, this](std::size_t i, auto wall_rows, auto laminar_term) {
       constexpr bool WallRows = decltype(wall_rows)::value;
       constexpr bool laminar = decltype(laminar_term)::value && want_force;
       if constexpr (Viscosity && want_force) rate[i] = 0;
@@ -219,8 +227,8 @@ class WeaklyCompressibleFluid final : public Component<D> {
       double laminar_sum[D] = {};  // sum_j nu (V_j + m_j/rho_i) F r^2/(r^2 + eta^2) u_ij
       // The velocity i takes in the laminar term: 2 u_w - u~_w on a wall row.
       [[maybe_unused]] const Vec<D> ui_laminar = uw && wall_row ? uw[i] : ui;
-      [[maybe_unused]] const double inv_rhoi = 1 / rhoi;
-      const KernelRow kv(nl, i);
+      const double inv_rhoi = inv_rho[i];
+      const KernelRow kv(*list, i);
       const std::size_t k1 = offset[i + 1];
       for (std::size_t k = offset[i]; k < k1; ++k) {
         const std::uint32_t j = pair_j[k];
@@ -248,18 +256,21 @@ class WeaklyCompressibleFluid final : public Component<D> {
           // the pressure jump less its hydrostatic part, so that water at rest stays so.
           const double r = std::sqrt(xij.squaredNorm());
           if constexpr (want_force) {
-            const double compression = r > 0 ? std::max(-ux / r, 0.0) : 0.0;
-            const double limiter = std::min(3 * compression / c0, 1.0);
-            coef = (pi + p[j] + rho0c0 * limiter * compression) / (rhoi * rho[j]);
+            // Branch-free in the sign of u_ij . x_ij (random from pair to pair; measured: a
+            // branch on it cost a sixth of the loop, 2.53 against 2.09 s on SPHERIC test 2).
+            const double inv_r = r > 0 ? 1 / r : 0.0;
+            const double compression = std::max(-ux, 0.0) * inv_r;
+            const double limiter = std::min(three_over_c0 * compression, 1.0);
+            coef = (pi + p[j] + rho0c0 * limiter * compression) * inv_rhoi * inv_rho[j];
           }
           if constexpr (want_density) {
             const double p_jump = pi - p[j] + rho0g * xij[D - 1];
-            divergence += volume[j] * (ux + r * p_jump / rho0c0) * f;
+            divergence += volume[j] * (ux + r * p_jump * inv_rho0c0) * f;
           }
         } else {
           if constexpr (want_density) divergence += (volume_continuity ? volume[j] : mj) * ux * f;
           if constexpr (want_force)
-            coef = density_product ? (pi + p[j]) / (rhoi * rho[j]) : pi_term + p_over_rho2[j];
+            coef = density_product ? (pi + p[j]) * inv_rhoi * inv_rho[j] : pi_term + p_over_rho2[j];
         }
         if constexpr (Viscosity || Diffusion || laminar) {
           const double r2 = xij.squaredNorm();
@@ -326,7 +337,7 @@ class WeaklyCompressibleFluid final : public Component<D> {
   Writing<VectorField> uw_out_;
   bool exclude_walls_ = false, viscous_walls_ = true, viscosity_ = false;
   double h_ = 0, c0_ = 0, hydro_ = 0, rho0c0_ = 0, rho0g_ = 0, inv_rho0_ = 0;
-  std::vector<double> p_over_rho2_, volume_;
+  std::vector<double> p_over_rho2_, volume_, inv_rho_;
   bool phases_ = false;  // the scene has several rest densities
   Reading<ScalarField> rest_;
   bool loads_ = false;  // the fluid force on the wall particles is asked for
