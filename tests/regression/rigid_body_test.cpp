@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <numbers>
@@ -506,6 +507,8 @@ TEST(RigidBody, BoxInLongWavesFollowsTheSurface) {
   ASSERT_GT(n, 100);
   const Eigen::Vector4d c = N.ldlt().solve(r);
   const double heave = std::hypot(c[2], c[3]);
+  std::printf("box in long waves: heave amplitude %.4f m, wave amplitude %.4f m (%+.1f %%)\n",
+              heave, H / 2, 100 * (heave / (H / 2) - 1));
   EXPECT_NEAR(heave / (H / 2), 1.0, 0.10)
       << "heave amplitude " << heave << " m, wave amplitude " << H / 2 << " m";
 }

@@ -24,6 +24,22 @@ namespace {
 
 constexpr double kG = 9.81;
 
+// The regression tests' faster scheme (test_support.hpp): velocity Verlet with the
+// predicted rates at the scene's own CFL, one rate evaluation a step against the shipped
+// symplectic scheme's two, at the same time step. Measured against the shipped scheme
+// (2026-12-25, one thread each): the column collapse's runouts +3.8, +0.7 and +4.7 % (a =
+// 0.5, 1, 2; fit 1.233 a^0.985 against 1.196 a^0.979), within the collapse's dependence on
+// the step (docs/validation/sediment.md), in 128 s (279 s in the last CI); the slopes'
+// faces within 0.6 deg (the dry 40 deg slope ends at 28.9 against 28.4 deg, the others
+// within 0.01 deg); the Bingham plug's speed and width the same (+1.36 %, -0.77 %). Not for
+// the flushing scene: its erosion switch acts once a rate evaluation, and with one a step
+// 1 500 particles were eroded in 3 s against 1 938 (-23 %).
+nlohmann::json faster(nlohmann::json json) {
+  const double cfl = json["integrator"].value("cfl", 0.2);
+  json["integrator"] = test::predicted_velocity_verlet(cfl);
+  return json;
+}
+
 // The last row of a probe file, by column name.
 std::map<std::string, double> last_row(const std::string& path) {
   std::ifstream in(path);
@@ -63,7 +79,7 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
 // +1.2 % and -0.5 % at L/24 (docs/validation/sediment.md); with the Morris term and the
 // harmonic mean the same scene gave -2.4 % and +3.9 %, and +6 % speed at L/24.
 TEST(Sediment, BinghamPlugFlowMatchesTheAnalyticPlugWidthAndSpeed) {
-  auto json = test::shipped_scene("bingham2d.json");
+  auto json = faster(test::shipped_scene("bingham2d.json"));
   json["output"]["frame_interval"] = 0;
   const test::TempDir dir;
   const test::RunStates run = test::run_scene(json, dir);
@@ -111,7 +127,7 @@ TEST(Sediment, BinghamPlugFlowMatchesTheAnalyticPlugWidthAndSpeed) {
 // of p against z over the bed's interior within 5 % of rho_m g; water's is 43 % less),
 // and the sediment's mass is that of the start, exactly.
 TEST(Sediment, SubmergedBedStaysAtRestWithAHydrostaticMixturePressure) {
-  auto json = test::shipped_scene("sediment_bed2d.json");
+  auto json = faster(test::shipped_scene("sediment_bed2d.json"));
   json["output"]["frame_interval"] = 0;
   json["components"][1]["release"] = "yield";
   const test::TempDir dir;
@@ -231,10 +247,10 @@ void expect_gentler_slope_stays(nlohmann::json json, bool water, double built, d
 // docs/physics/sediment.md 8.4, check 2): the faces as built within 1.5 deg, the fit over
 // the 10-14 columns of its window resolves 0.5 deg.
 TEST(Sediment, DrySlopeSteeperThanPhiSlumpsToPhi) {
-  expect_steeper_slope_slumps_to_phi(test::shipped_scene("sediment_slope2d.json"), 1.5);
+  expect_steeper_slope_slumps_to_phi(faster(test::shipped_scene("sediment_slope2d.json")), 1.5);
 }
 TEST(Sediment, DrySlopeGentlerThanPhiStays) {
-  expect_gentler_slope_stays(test::shipped_scene("sediment_slope2d.json"), false, 1.5, 0.5);
+  expect_gentler_slope_stays(faster(test::shipped_scene("sediment_slope2d.json")), false, 1.5, 0.5);
 }
 
 // Submerged granular slopes (the shipped sediment_slope_submerged2d.json, 10 s under 0.3 m of
@@ -245,7 +261,7 @@ TEST(Sediment, DrySlopeGentlerThanPhiStays) {
 // columns of its window resolves 1.5 deg (measured: 40 deg as built 38.2, ended 30.4; 25 deg
 // as built 24.0, ended 25.0).
 nlohmann::json submerged_slope_at_h10() {
-  auto json = test::shipped_scene("sediment_slope_submerged2d.json");
+  auto json = faster(test::shipped_scene("sediment_slope_submerged2d.json"));
   json["discretisation"]["spacing"] = 0.02;
   return json;
 }
@@ -268,7 +284,7 @@ TEST(Sediment, SubmergedSlopeGentlerThanPhiStays) {
 // a = 0.5 keeps its height within dp (the failure does not reach the top: Lube et al.
 // 2005; their a = 1 keeps it too, here 0.84 H0: docs/validation/sediment.md).
 TEST(Sediment, ColumnCollapseRunoutGrowsAboutLinearlyWithTheAspectRatio) {
-  auto json = test::shipped_scene("column_collapse2d.json");
+  auto json = faster(test::shipped_scene("column_collapse2d.json"));
   json["output"]["frame_interval"] = 0;
   json["run"]["end_time"] = 1.0;
   const double dp = json["discretisation"]["spacing"];
@@ -370,6 +386,10 @@ TEST(Sediment, FlushingConservesTheSedimentAndScoursOnlyWhereTheFlowErodes) {
   EXPECT_LT(largest, 0.5 * dp) << "the bed moved upstream, where the water is slow";
   const double bed0 = fixed_bed_height(dir.file("out/frames/frame_000000.vtp"), 2.9, 3.2, dp);
   const double bed1 = fixed_bed_height(dir.file("out/frames/frame_000001.vtp"), 2.9, 3.2, dp);
+  std::printf(
+      "flushing, 3 s: %.4f kg/m of sediment flushed, fixed bed at the outlet %.4f -> %.4f m, "
+      "largest displacement within 0.5 m of the upstream wall %.3f dp\n",
+      flushed, bed0, bed1, largest / dp);
   EXPECT_LT(bed1, bed0 - dp) << "no scour at the outlet: the fixed bed there went from " << bed0
                              << " to " << bed1 << " m";
 }
