@@ -58,6 +58,7 @@ class MohrCoulombSediment final : public Component<D> {
         overburden_(p.boolean("overburden_floor")),
         slope_correction_(p.boolean("slope_correction")),
         pickup_(p.string("erosion") == "pickup_van_rijn"),
+        deposit_anywhere_(p.string("deposit") == "anywhere"),
         probe_name_(p.string("probe")) {
     clock_.interval = p.number("probe_interval");
     if (coulomb_bed_ && !(tan_phi_ > 0))
@@ -558,8 +559,10 @@ class MohrCoulombSediment final : public Component<D> {
         }
       } else if (coulomb_bed_ && rests_on_bed(c, i) && coulomb_friction(c, i, pressure_part)) {
         // stopped by Coulomb friction on the bed: deposited where the bed is not steeper
-        // than phi (on a steeper face it stays mobile, at rest while the friction holds it)
-        if (!steeper_than_repose(column_[i], x)) regime[i] = kFixed;
+        // than phi (on a steeper face it stays mobile, at rest while the friction holds it),
+        // or with deposit "anywhere" wherever it stops, the avalanche then freeing the top
+        // of a column on a face steeper than phi
+        if (deposit_anywhere_ || !steeper_than_repose(column_[i], x)) regime[i] = kFixed;
       } else if (yield_release_) {
         if (rigid && !slides && (held_rigid_ || u[i].norm() < rest_speed_)) regime[i] = kFixed;
       } else if (rigid && rests_on_bed(c, i) && !steeper_than_repose(column_[i], x)) {
@@ -634,7 +637,7 @@ class MohrCoulombSediment final : public Component<D> {
 
   double tan_phi_, friction_angle_, cohesion_, d50_, porosity_, mu_max_, mu_water_, rest_speed_;
   bool erosion_, pore_pressure_, harmonic_, stress_divergence_, yield_release_, held_rigid_,
-      avalanche_, coulomb_bed_, overburden_, slope_correction_, pickup_;
+      avalanche_, coulomb_bed_, overburden_, slope_correction_, pickup_, deposit_anywhere_;
   std::string probe_name_;
   SampleClock clock_;
   int probe_ = -1;
@@ -731,6 +734,11 @@ FLUMEN_PLUGIN(flumen_sediment, registry) {
                "Coulomb friction, at most tan(phi) times its normal support, in place of the "
                "viscous drag of its bed pairs (needs phi > 0); viscous, by that drag alone (at "
                "mu_max when rigid: the slump then depends on mu_max and dp)"),
+        choice("deposit", "not_on_steep_faces", {"not_on_steep_faces", "anywhere"},
+               "with bed_friction coulomb, where a mobile grain that friction stops is fixed "
+               "again: not_on_steep_faces, where the bed surface is not steeper than phi (on a "
+               "steeper face it rests mobile); anywhere, wherever it stops (the avalanche frees "
+               "the top of a column on a face steeper than phi; experimental)"),
         boolean("slope_correction", true,
                 "the critical Shields number on a sloping bed is k theta_c (Seminara et al. 2002, "
                 "lift neglected): k = sin(phi - beta)/sin(phi) for a bed falling at beta along "
