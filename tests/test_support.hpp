@@ -104,6 +104,14 @@ inline nlohmann::json predicted_velocity_verlet(double cfl) {
   return {{"type", "integrator.velocity_verlet"}, {"predict", true}, {"cfl", cfl}};
 }
 
+// The scene with its integrator replaced by that faster scheme at the scene's own Courant
+// number (0.2 where it gives none).
+inline nlohmann::json with_predicted_velocity_verlet(nlohmann::json json) {
+  const double cfl = json["integrator"].value("cfl", 0.2);
+  json["integrator"] = predicted_velocity_verlet(cfl);
+  return json;
+}
+
 // The scene with fluid.continuity, fluid.momentum, viscosity.artificial,
 // viscosity.laminar and diffusion.density replaced by one fluid.wcsph with the same
 // options, first in the list. The rates are the same to round-off (FusedFluidPass), so a test that

@@ -68,11 +68,11 @@ void run_scene(const nlohmann::json& json, const test::TempDir& dir) {
   sim->run(o);
 }
 
-// The regression tests' faster scheme (one rate evaluation a step, test_support.hpp):
-// the body is advanced with its kicks and drifts as with the shipped symplectic scheme.
+// The regression tests' faster scheme (one rate evaluation a step, test_support.hpp) at
+// the scenes' CFL of 0.2: the body is advanced with its kicks and drifts as with the
+// shipped symplectic scheme.
 nlohmann::json faster(nlohmann::json json) {
-  json["integrator"] = test::predicted_velocity_verlet(0.2);
-  return json;
+  return test::with_predicted_velocity_verlet(json);
 }
 
 Table body_probe(const test::TempDir& dir, const std::string& object = "box") {

@@ -35,9 +35,7 @@ constexpr double kG = 9.81;
 // the flushing scene: its erosion switch acts once a rate evaluation, and with one a step
 // 1 500 particles were eroded in 3 s against 1 938 (-23 %).
 nlohmann::json faster(nlohmann::json json) {
-  const double cfl = json["integrator"].value("cfl", 0.2);
-  json["integrator"] = test::predicted_velocity_verlet(cfl);
-  return json;
+  return test::with_predicted_velocity_verlet(json);
 }
 
 // The last row of a probe file, by column name.
