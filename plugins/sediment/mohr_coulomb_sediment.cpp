@@ -59,6 +59,7 @@ class MohrCoulombSediment final : public Component<D> {
         slope_correction_(p.boolean("slope_correction")),
         pickup_(p.string("erosion") == "pickup_van_rijn"),
         deposit_anywhere_(p.string("deposit") == "anywhere"),
+        fixed_bed_repose_(p.string("repose_surface") == "fixed_bed"),
         probe_name_(p.string("probe")) {
     clock_.interval = p.number("probe_interval");
     if (coulomb_bed_ && !(tan_phi_ > 0))
@@ -238,6 +239,7 @@ class MohrCoulombSediment final : public Component<D> {
       columns *= count_[d];
     }
     top_.assign(columns, -1);
+    fixed_top_.assign(columns, -1);
     floor_.assign(columns, -INFINITY);
     surface_.assign(columns, NAN);
   }
@@ -254,6 +256,11 @@ class MohrCoulombSediment final : public Component<D> {
   // (line in 2D) through the tops of the columns within 3 of it. On a lattice the tops
   // step by dp; the fit over 7 columns reads the slope of the staircase, not of a step.
   Gradient bed_gradient(long col, std::span<const Vec<D>> x) const {
+    return surface_gradient(top_, col, x);
+  }
+  // The same fit through `tops`, the chosen particle of each column (-1: none).
+  Gradient surface_gradient(const std::vector<long>& tops, long col,
+                            std::span<const Vec<D>> x) const {
     constexpr int w = 3;
     constexpr int n = D;  // unknowns: the height and the D - 1 slopes
     Eigen::Matrix<double, n, n> M = Eigen::Matrix<double, n, n>::Zero();
@@ -263,13 +270,13 @@ class MohrCoulombSediment final : public Component<D> {
       for (int k0 = -w; k0 <= w; ++k0) {
         const long c0 = b0 + k0, c1 = b1 + k1;
         if (c0 < 0 || c0 >= count_[0] || c1 < 0 || c1 >= count_[1]) continue;
-        const long t = top_[c0 + count_[0] * c1];
+        const long t = tops[c0 + count_[0] * c1];
         // A column without sediment over a lower wall (the floor beside a heap, whose
         // face would otherwise read as flat) counts as bare: its top where a sediment
         // particle's centre would be one layer below resting on that wall. A higher wall
         // (a side wall) holds the heap and is left out.
         const double floor = floor_[c0 + count_[0] * c1];
-        if (t < 0 && !(floor < x[top_[col]][D - 1])) continue;
+        if (t < 0 && !(floor < x[tops[col]][D - 1])) continue;
         const double z = t < 0 ? floor : x[t][D - 1];
         Eigen::Matrix<double, n, 1> phi;
         phi[0] = 1;
@@ -291,6 +298,15 @@ class MohrCoulombSediment final : public Component<D> {
   // column's top is freed and no mobile particle is deposited.
   bool steeper_than_repose(long col, std::span<const Vec<D>> x) const {
     return avalanche_ && bed_slope(col, x) > tan_phi_;
+  }
+  // With `avalanche`: particle i is the one the avalanche frees, the top of its column on a
+  // face steeper than phi; with repose_surface fixed_bed, the highest fixed particle of its
+  // column where the fixed bed's surface (under any mobile grains resting on it) is steeper.
+  bool avalanches(std::size_t i, std::span<const Vec<D>> x) const {
+    const long col = column_[i];
+    if (!fixed_bed_repose_) return top_[col] == long(i) && steeper_than_repose(col, x);
+    return avalanche_ && fixed_top_[col] == long(i) &&
+           surface_gradient(fixed_top_, col, x).norm() > tan_phi_;
   }
   // theta_c/theta_c0 (docs/physics/sediment.md 8.3) at column `col` under a flow of
   // velocity `flow`: the bed's slopes along and across the flow's horizontal direction.
@@ -341,6 +357,7 @@ class MohrCoulombSediment final : public Component<D> {
     // The bed surface: the highest sediment particle of each column (one thread, in
     // particle order: the same for any thread count).
     std::fill(top_.begin(), top_.end(), -1);
+    std::fill(fixed_top_.begin(), fixed_top_.end(), -1);
     std::fill(floor_.begin(), floor_.end(), -INFINITY);
     front_ = -INFINITY, base_ = INFINITY;
     column_.resize(n);
@@ -354,6 +371,9 @@ class MohrCoulombSediment final : public Component<D> {
       const long col = column_of(x[i]);
       column_[i] = col;
       if (top_[col] < 0 || x[i][D - 1] > x[top_[col]][D - 1]) top_[col] = long(i);
+      long& fixed_top = fixed_top_[col];
+      if (regime[i] == kFixed && (fixed_top < 0 || x[i][D - 1] > x[fixed_top][D - 1]))
+        fixed_top = long(i);
       front_ = std::max(front_, x[i][0] + 0.5 * dp_);
       base_ = std::min(base_, x[i][D - 1] - 0.5 * dp_);
     }
@@ -515,7 +535,7 @@ class MohrCoulombSediment final : public Component<D> {
         const bool surface = top_[column_[i]] == long(i);
         // The angle of repose: the top of a column on a face steeper than phi slides off
         // (Mohr-Coulomb's infinite slope of cohesionless material, beta > phi).
-        if (!release && surface && steeper_than_repose(column_[i], x)) {
+        if (!release && avalanches(i, x)) {
           release = true;
           ++avalanched;
         }
@@ -637,7 +657,8 @@ class MohrCoulombSediment final : public Component<D> {
 
   double tan_phi_, friction_angle_, cohesion_, d50_, porosity_, mu_max_, mu_water_, rest_speed_;
   bool erosion_, pore_pressure_, harmonic_, stress_divergence_, yield_release_, held_rigid_,
-      avalanche_, coulomb_bed_, overburden_, slope_correction_, pickup_, deposit_anywhere_;
+      avalanche_, coulomb_bed_, overburden_, slope_correction_, pickup_, deposit_anywhere_,
+      fixed_bed_repose_;
   std::string probe_name_;
   SampleClock clock_;
   int probe_ = -1;
@@ -650,7 +671,7 @@ class MohrCoulombSediment final : public Component<D> {
   // The lattice columns across the up axis and the top sediment particle of each.
   std::array<double, 2> lo_{0, 0};
   std::array<long, 2> count_{1, 1};
-  std::vector<long> top_, column_;
+  std::vector<long> top_, fixed_top_, column_;
   std::vector<double> floor_;    // the highest wall particle of each column
   std::vector<double> surface_;  // the bed surface of each column at the last step (NaN: bare)
   double front_ = -INFINITY, base_ = INFINITY;  // the sediment's reach along x_0 and its base
@@ -739,6 +760,12 @@ FLUMEN_PLUGIN(flumen_sediment, registry) {
                "again: not_on_steep_faces, where the bed surface is not steeper than phi (on a "
                "steeper face it rests mobile); anywhere, wherever it stops (the avalanche frees "
                "the top of a column on a face steeper than phi; experimental)"),
+        choice("repose_surface", "top", {"top", "fixed_bed"},
+               "with avalanche, the surface whose slope is held to phi: top, the highest "
+               "sediment particle of each column, fixed or mobile (the avalanche frees the "
+               "column's top where it is fixed); fixed_bed, the highest fixed particle, under "
+               "any mobile grain resting on it (which then no longer shelters the fixed bed "
+               "from the avalanche; experimental)"),
         boolean("slope_correction", true,
                 "the critical Shields number on a sloping bed is k theta_c (Seminara et al. 2002, "
                 "lift neglected): k = sin(phi - beta)/sin(phi) for a bed falling at beta along "

@@ -251,6 +251,21 @@ TEST(Sediment, DrySlopeGentlerThanPhiStays) {
   expect_gentler_slope_stays(faster(test::shipped_scene("sediment_slope2d.json")), false, 1.5, 0.5);
 }
 
+// The same with "repose_surface": "fixed_bed" (experimental): the slope rule reads the fixed
+// bed's surface under the mobile grains resting on it, which then no longer shelter it. The
+// face ends within 3 deg of phi (measured 31.6 deg with this scheme; 28.9 at H/20 with the
+// default surface; at H/40 29.6 against 33.3: docs/validation/sediment.md), and the 25 deg
+// face, with no mobile grain on it, stays as with the default.
+nlohmann::json with_fixed_bed_repose(nlohmann::json json) {
+  json["components"][1]["repose_surface"] = "fixed_bed";
+  return json;
+}
+TEST(Sediment, DrySlopeSlumpsToPhiWithTheFixedBedReposeSurface) {
+  const auto json = with_fixed_bed_repose(faster(test::shipped_scene("sediment_slope2d.json")));
+  expect_steeper_slope_slumps_to_phi(json, 1.5);
+  expect_gentler_slope_stays(json, false, 1.5, 0.5);
+}
+
 // Submerged granular slopes (the shipped sediment_slope_submerged2d.json, 10 s under 0.3 m of
 // still water, the pore pressure hydrostatic; check 2), at dp = 0.02 m (H/10) with the
 // scene's own mu_max (the default h rho_w c0/8): the one resolution a CI run affords (the
