@@ -765,7 +765,9 @@ FLUMEN_PLUGIN(flumen_sediment, registry) {
                "sediment particle of each column, fixed or mobile (the avalanche frees the "
                "column's top where it is fixed); fixed_bed, the highest fixed particle, under "
                "any mobile grain resting on it (which then no longer shelters the fixed bed "
-               "from the avalanche; experimental)"),
+               "from the avalanche; experimental: the face's grains are freed and fixed again "
+               "at every evaluation, so the face depends on the time scheme, and the coarse "
+               "faces over-slump; docs/validation/sediment.md)"),
         boolean("slope_correction", true,
                 "the critical Shields number on a sloping bed is k theta_c (Seminara et al. 2002, "
                 "lift neglected): k = sin(phi - beta)/sin(phi) for a bed falling at beta along "
