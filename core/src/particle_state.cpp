@@ -62,14 +62,16 @@ void check_particles(const ParticleStore<D>& particles, const DomainBox<D>& doma
   os << when << ": particle id " << particles.id()[i] << " ("
      << (kind[i] == kFluid ? "fluid" : "wall") << ") ";
   auto finite = [](const Vec<D>& v) { return v.allFinite(); };
+  // where the particle is, when its position is still finite (to find it in the last frame)
+  const std::string at = finite(x[i]) ? " at position " + format_vec<D>(x[i]) : "";
   if (!std::isfinite(rho[i]))
-    os << "has non-finite density = " << rho[i];
+    os << "has non-finite density = " << rho[i] << at;
   else if (!std::isfinite(p[i]))
-    os << "has non-finite pressure = " << p[i];
+    os << "has non-finite pressure = " << p[i] << at;
   else if (!finite(x[i]))
     os << "has non-finite position = " << format_vec<D>(x[i]);
   else if (!finite(u[i]))
-    os << "has non-finite velocity = " << format_vec<D>(u[i]);
+    os << "has non-finite velocity = " << format_vec<D>(u[i]) << at;
   else {
     int face = 0;
     for (int k = 0; k < D; ++k)

@@ -239,6 +239,12 @@ TEST(Stability, TooLargeFixedTimeStepStopsWithTheGuardsMessage) {
   EXPECT_NE(run.result.output.find("particle id "), std::string::npos);
   EXPECT_TRUE(run.result.output.find("non-finite") != std::string::npos ||
               run.result.output.find("left the domain") != std::string::npos);
+  // (a non-finite density, pressure or velocity also says where the particle is)
+  if (run.result.output.find("non-finite density") != std::string::npos ||
+      run.result.output.find("non-finite pressure") != std::string::npos ||
+      run.result.output.find("non-finite velocity") != std::string::npos) {
+    EXPECT_NE(run.result.output.find(" at position ("), std::string::npos);
+  }
   // and every frame written before decodes completely, one value per particle.
   std::size_t frames = 0;
   for (const auto& e : std::filesystem::directory_iterator(run.out.path() / "frames")) {
