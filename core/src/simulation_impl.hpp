@@ -54,6 +54,10 @@ class SimulationImpl final : public Simulation {
   // particles by the state (rigid_objects.cpp).
   void add_object_placement();
   void choose_frame_fields();
+  // Every field of the particle store beyond those a frame always holds.
+  std::vector<FrameField> all_frame_fields() const;
+  // OUT/failed_step.vtp: the state that failed the guard, with every field.
+  void write_failed_step(const std::string& out) const;
   void report_start(const std::string& out, bool writes, long max_steps);
   // After the first step: its dt and the number of steps it suggests.
   void report_first_step() const;

@@ -39,12 +39,13 @@ std::string format_duration(double s) {
 }
 
 // The files of a run in its folder: summary.json, particles.pvd, the checkpoint (and
-// its temporary), frames/frame_*.vtp and probes/*.csv; nothing else the folder holds.
+// its temporary), failed_step.vtp, frames/frame_*.vtp and probes/*.csv; nothing else the
+// folder holds.
 std::vector<std::filesystem::path> run_files(const std::filesystem::path& out) {
   namespace fs = std::filesystem;
   std::vector<fs::path> files;
   for (const char* name : {"summary.json", "particles.pvd", "particles.pvd.tmp", "checkpoint.bin",
-                           "checkpoint.bin.tmp"})
+                           "checkpoint.bin.tmp", "failed_step.vtp"})
     if (fs::exists(out / name)) files.push_back(out / name);
   std::error_code ec;
   for (const char* sub : {"frames", "probes"}) {
@@ -386,6 +387,11 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
         if (!*f) throw InputError(path.string() + ": cannot write probe file");
         probe_files_.push_back(std::move(f));
       }
+    if (resumed_) {
+      // The state that failed the guard in an earlier call is not of this one.
+      std::error_code ec;
+      fs::remove(fs::path(out) / "failed_step.vtp", ec);
+    }
     if (frame_interval_ > 0) {
       pvd = std::make_unique<PvdCollection>((fs::path(out) / "particles.pvd").string(),
                                             frames_written_);
@@ -507,7 +513,14 @@ RunSummary SimulationImpl<D>::run(const RunOptions& options) {
       if (step_ == 1 && options.progress) report_first_step();
       run_phase(Phase::post_step, time_);
       remove_outflow();
-      guard();
+      try {
+        guard();
+      } catch (...) {
+        // The state that failed the guard, every field, beside the frames: where the run
+        // went wrong is then there to see (the particle the message names, its neighbours).
+        if (options.write_output) write_failed_step(out);
+        throw;
+      }
       run_phase(Phase::observe, time_);
       if (frame_interval_ > 0 && time_ >= next_frame_ * (1 - 1e-9)) {
         try {

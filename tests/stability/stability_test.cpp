@@ -245,7 +245,7 @@ TEST(Stability, TooLargeFixedTimeStepStopsWithTheGuardsMessage) {
       run.result.output.find("non-finite velocity") != std::string::npos) {
     EXPECT_NE(run.result.output.find(" at position ("), std::string::npos);
   }
-  // and every frame written before decodes completely, one value per particle.
+  // every frame written before decodes completely, one value per particle,
   std::size_t frames = 0;
   for (const auto& e : std::filesystem::directory_iterator(run.out.path() / "frames")) {
     std::ifstream f(e.path());
@@ -268,6 +268,15 @@ TEST(Stability, TooLargeFixedTimeStepStopsWithTheGuardsMessage) {
     ++frames;
   }
   EXPECT_GE(frames, 2u);
+  // The state that failed the guard is kept beside the frames, with every field, and the
+  // log says where.
+  const auto failed = run.out.path() / "failed_step.vtp";
+  ASSERT_TRUE(std::filesystem::exists(failed));
+  EXPECT_NE(run.result.output.find("the state that failed the guard"), std::string::npos);
+  std::ifstream f(failed);
+  const std::string vtp((std::istreambuf_iterator<char>(f)), {});
+  EXPECT_NE(vtp.find("</VTKFile>"), std::string::npos);
+  EXPECT_NE(vtp.find("Name=\"acceleration\""), std::string::npos);
 }
 
 }  // namespace
