@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <map>
 #include <numbers>
 #include <random>
@@ -13,6 +14,7 @@
 
 #include "flumen/cell_linked_list.hpp"
 #include "flumen/error.hpp"
+#include "flumen/log.hpp"
 
 namespace flumen {
 namespace {
@@ -308,8 +310,25 @@ void build_particles(const std::vector<GeometryObject>& objects, const SceneCons
                             : default_layers;
     if (o.fluid || o.type == "wall_block") {
       // Lattice over the bounding box, kept where inside the object.
+      // Fluid: the rows at least 0.45 dp inside the box, so that none sits on a face when
+      // the box is not a whole number of spacings (1 m at dp = 0.018333 m, the SPHERIC
+      // tank at H/30, is 54.5: 55 rows put the last 0.05 dp from the side wall, whose
+      // semi-analytic gamma then went wrong for that row and blew the run up at 2.09 s).
       std::array<long, 3> n{1, 1, 1};
-      for (int d = 0; d < D; ++d) n[d] = std::lround((hi[d] - lo[d]) / dp);
+      for (int d = 0; d < D; ++d) {
+        const double spacings = (hi[d] - lo[d]) / dp;
+        n[d] = o.fluid ? long(std::floor(spacings + 0.05)) : std::lround(spacings);
+        if (o.type == "fluid_box" && std::abs(spacings - std::round(spacings)) > 0.05) {
+          std::ostringstream os;
+          os.precision(5);
+          os << o.path << " ('" << o.name << "'): " << hi[d] - lo[d] << " m along "
+             << "xyz"[d] << " is " << spacings << " spacings: " << n[d] << " rows fill "
+             << n[d] * dp << " m of it, the last " << std::setprecision(2) << spacings - n[d] + 0.5
+             << " dp from its max face (a spacing that divides " << std::setprecision(5)
+             << hi[d] - lo[d] << " m fills it exactly)";
+          log_warning(os.str());
+        }
+      }
       if (n[0] * n[1] * n[2] <= 0)
         throw InputError(o.path + ": object '" + o.name + "' is smaller than one spacing");
       Vec<D> v = Vec<D>::Zero();

@@ -4,6 +4,7 @@
 // particle lists of face pairs found in the first; the closed-form integrals live in
 // semi_analytic_wendland{2d,3d}.cpp, the shared surface setup in wall_objects.hpp.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 
@@ -38,7 +39,11 @@ namespace {
 //   gamma^{k+1} = gamma^k + 1/2 (grad gamma^k + grad gamma^{k+1}) . (x^{k+1} - x^k)
 //                 - 1/2 (sum_s G_as n_s . u_s |^k + ... |^{k+1}) (t^{k+1} - t^k),
 // from the closed form at t = 0; the closed form is recomputed every `check_interval`
-// steps and the largest drift written to probes/semi_analytic_gamma.csv.
+// steps, the largest drift written to probes/semi_analytic_gamma.csv, and a gamma that has
+// drifted by more than `gamma_reset` takes the closed form (the path integral fails for a
+// particle thrown across the support in a step; left alone, its wrong 1/gamma stays with it:
+// the SPHERIC tank at H/30 kept a gamma of 0.515 at the edge of the support for 2 s, and
+// blew up there).
 //
 // The elements s are the wall faces as given (box faces, polyline segments, mesh
 // triangles), not cut: the wall pressure seen by particle a is its Neumann extension
@@ -74,6 +79,7 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
         consistent_(p.string("form") == "consistent"),
         check_interval_(p.integer("check_interval")),
         min_gamma_(p.number("min_gamma")),
+        gamma_reset_(p.number("gamma_reset")),
         force_interval_(p.number("force_interval")),
         alpha_(p.number("alpha")),
         no_slip_(p.string("viscosity") == "no_slip") {}
@@ -152,16 +158,22 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
       x_out_ = st.updates(field::position);
       u_out_ = st.updates(field::velocity);
       kind_ = st.reads(field::kind);
+      // A reflected particle's gamma restarts from the closed form at its new place.
+      gamma_out_ = st.updates(gamma_);
+      grad_out_ = st.updates(grad_gamma_);
+      xprev_out_ = st.updates(gamma_x_);
+      flux_out_ = st.updates(gamma_flux_);
       st.run([this](StepContext<D>& c) { reflect_crossings(c); });
     }
-    gamma_probe_ = s.add_probe_output("semi_analytic_gamma", {"max_drift", "min_gamma"});
+    gamma_probe_ =
+        s.add_probe_output("semi_analytic_gamma", {"max_drift", "min_gamma", "reset_total"});
     {
       auto st = s.add_stage({.name = "semi_analytic_gamma_check", .phase = Phase::observe});
       st.reads(gamma_);
       st.reads(field::kind);
       st.run([this](StepContext<D>& c) {
         if (!check_due_) return;
-        const double v[2] = {last_drift_, last_min_gamma_};
+        const double v[3] = {last_drift_, last_min_gamma_, double(resets_)};
         c.write_probe(gamma_probe_, v);
         check_due_ = false;
       });
@@ -189,6 +201,7 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
     state.put("last_drift", last_drift_);
     state.put("last_min_gamma", last_min_gamma_);
     state.put("reflected", reflected_);
+    state.put("gamma_resets", resets_);
   }
   void restore_state(const ComponentState& state) override {
     clock_.restore(state, "next_force_sample");
@@ -199,6 +212,7 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
     last_drift_ = state.number("last_drift");
     last_min_gamma_ = state.number("last_min_gamma");
     reflected_ = state.integer("reflected");
+    resets_ = state.integer("gamma_resets");
   }
 
  private:
@@ -431,6 +445,7 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
     const auto flux = c[flux_out_];
     const double dt = c.time - previous_time_;
     const bool evolve = initialised_ && !analytic_;
+    std::atomic<long> resets{0};
     const double drift = reduce_max(c.size(), 0.0, [&](std::size_t a) {
       if (kind[a] != kFluid) return 0.0;
       Vec<D> gr = Vec<D>::Zero();
@@ -444,7 +459,15 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
       double d = 0;
       if (evolve) {
         gamma[a] += 0.5 * (grad[a] + gr).dot(x[a] - xprev[a]) - 0.5 * (flux[a] + fl) * dt;
-        if (check) d = std::abs(gamma[a] - closed);
+        // (A particle behind a face is reflected after the step, and its gamma restarted
+        // there: reflect_crossings.)
+        if (check && !behind_a_face(x[a])) {
+          d = std::abs(gamma[a] - closed);
+          if (gamma_reset_ > 0 && d > gamma_reset_) {
+            gamma[a] = closed;
+            resets.fetch_add(1, std::memory_order_relaxed);
+          }
+        }
       } else {
         gamma[a] = closed;
       }
@@ -453,6 +476,7 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
       xprev[a] = x[a];
       return d;
     });
+    resets_ += resets.load();
     if (check && evolve) {
       last_drift_ = drift;
       last_min_gamma_ = -reduce_max(c.size(), -INFINITY, [&](std::size_t a) {
@@ -630,10 +654,41 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
     return boundaries::behind_nearest_faces(edges_, 1e-9 * h_, hits_);
   }
 
+  // True when x is behind a face within h of it, over the face: a crossing that
+  // reflect_crossings will send back.
+  bool behind_a_face(const Vec<D>& x) const {
+    bool behind = false;
+    for_each_face(x, [&](std::uint32_t f) {
+      const double delta = (x - current_[f].vertex[0]).dot(current_[f].normal);
+      behind = behind || (delta < 0 && delta > -h_ && foot_inside(f, x));
+    });
+    return behind;
+  }
+
+  // The closed forms at x: gamma = 1 - sum_s Gamma_as, its gradient sum_s G_as n_s and the
+  // wall flux sum_s G_as n_s . u_s, as walls() sums them.
+  void closed_form(const Vec<D>& x, double& gamma, Vec<D>& grad, double& flux) const {
+    gamma = 1;
+    grad = Vec<D>::Zero();
+    flux = 0;
+    Pair q{};
+    for_each_face(x, [&](std::uint32_t f) {
+      if (!integrals(f, x, 0.0, true, q)) return;
+      const auto& n = current_[f].normal;
+      gamma -= q.volume;
+      grad += q.surface * n;
+      flux += q.surface * n.dot(wall_velocity(q, x));
+    });
+  }
+
   void reflect_crossings(StepContext<D>& c) {
     const auto x = c[x_out_];
     const auto u = c[u_out_];
     const auto kind = c[kind_];
+    const auto gamma = c[gamma_out_];
+    const auto grad = c[grad_out_];
+    const auto xprev = c[xprev_out_];
+    const auto flux = c[flux_out_];
     const long before = reflected_;
     for (std::size_t i = 0; i < c.size(); ++i) {
       if (kind[i] != kFluid) continue;
@@ -644,12 +699,20 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
       });
       std::size_t crossed = boundaries::crossed_faces(hits_);
       if (crossed == 0 && hits_.empty()) crossed = behind_an_edge(x[i]);
+      bool reflected = false;
       for (std::size_t k = 0; k < crossed; ++k) {
         const auto& e = current_[hits_[k].face];
         const double delta = (x[i] - e.vertex[0]).dot(e.normal);  // may be cleared already
         if (delta >= 0) continue;
         boundaries::reflect_into_fluid(x[i], u[i], e.normal, delta, motion_, group_[hits_[k].face]);
         ++reflected_;
+        reflected = true;
+      }
+      // The path integral of gamma cannot follow the particle through the face (the
+      // closed form jumps from 1 behind it to 1/2 on it): restart it from the closed form.
+      if (reflected) {
+        closed_form(x[i], gamma[i], grad[i], flux[i]);
+        xprev[i] = x[i];
       }
     }
     boundaries::write_crossing_count(c, crossings_probe_, before, reflected_);
@@ -699,7 +762,7 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
 
   bool analytic_, consistent_;
   long check_interval_;
-  double min_gamma_, force_interval_, alpha_;
+  double min_gamma_, gamma_reset_, force_interval_, alpha_;
   bool no_slip_;
   double h_ = 0, dp_ = 0, support_ = 0, c0_ = 0, nu_ = 0, previous_time_ = 0;
   SampleClock clock_{force_interval_};
@@ -726,7 +789,8 @@ class SemiAnalyticBoundaryFerrand2013 final : public Component<D> {
   double last_drift_ = 0, last_min_gamma_ = 1;
   int gamma_probe_ = -1, force_probe_ = -1, crossings_probe_ = -1;
   long reflected_ = 0;
-  std::vector<boundaries::FaceHit> hits_;         // reflect_crossings' scratch (serial)
+  long resets_ = 0;                        // gammas set to the closed form by gamma_reset, in all
+  std::vector<boundaries::FaceHit> hits_;  // reflect_crossings' scratch (serial)
   std::vector<boundaries::EdgeCandidate> edges_;  // behind_an_edge's scratch (serial)
 };
 
@@ -765,6 +829,11 @@ void register_semi_analytic(Registry& registry) {
                 0, 1000000000),
         number("min_gamma", 0.1, "-", "lower bound of gamma in the 1/gamma renormalisation", 1e-3,
                1),
+        number("gamma_reset", 0.01, "-",
+               "at each check, an evolved gamma farther than this from the closed form takes "
+               "the closed form (counted in probes/semi_analytic_gamma.csv, reset_total); 0: "
+               "never",
+               0, 1),
         number("force_interval", 0, "s",
                "write probes/semi_analytic_wall_forces.csv (force, and torque about the "
                "centroid, on each wall object) at this interval; 0: off",

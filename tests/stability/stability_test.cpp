@@ -223,6 +223,55 @@ std::vector<std::uint32_t> frame_array_sizes(const std::string& vtp) {
   return sizes;
 }
 
+TEST(Stability, SemiAnalyticGammaOfAParticleThrownThroughTheSupportIsRestored) {
+  // Given one particle at dp/2 above the floor of a semi-analytic tank, moving down at
+  // 3 m/s with a fixed step of 0.6 dp / 3 m/s (velocity Verlet with the predicted rates, the
+  // SPHERIC scene's scheme): it crosses the floor, is reflected and thrown out of the
+  // wall's support within three steps, too fast for the path integral of gamma,
+  const double dp = 0.02;
+  auto scene = [&](double reset) {
+    return nlohmann::json{
+        {"dimension", 2},
+        {"discretisation", {{"spacing", dp}, {"smoothing_ratio", 1.3}}},
+        {"domain", {{"min", {-0.2, -0.2}}, {"max", {1.2, 1.2}}}},
+        {"geometry",
+         {{{"type", "fluid_box"},
+           {"min", {0.49, 0}},
+           {"max", {0.51, dp}},
+           {"velocity", {0, -3}},
+           {"hydrostatic", false}},
+          {{"type", "wall_box"}, {"min", {0, 0}}, {"max", {1, 1}}, {"open_top", true}}}},
+        {"kernel", {{"type", "kernel.wendland_c2"}}},
+        {"eos", {{"type", "eos.tait"}, {"sound_speed", 20}}},
+        {"integrator",
+         {{"type", "integrator.velocity_verlet"}, {"predict", true}, {"fixed_time_step", 0.004}}},
+        {"components",
+         {{{"type", "fluid.wcsph"}},
+          {{"type", "boundary.semi_analytic"},
+           {"alpha", 0.02},
+           {"check_interval", 1},
+           {"gamma_reset", reset}}}},
+        {"run", {{"end_time", 0.02}}}};
+  };
+  auto drift = [&](double reset) {
+    const test::TempDir dir;
+    test::run_scene(scene(reset), dir);
+    return test::read_probe(dir.file("out/probes/semi_analytic_gamma.csv"));
+  };
+  // then with gamma_reset's default the closed form restores its gamma at the next check
+  // (the last two checks: no drift at all), each restoration counted,
+  const auto kept = drift(0.01);
+  ASSERT_EQ(kept.at("max_drift").size(), 5u);
+  EXPECT_LT(kept.at("max_drift")[3], 1e-12);
+  EXPECT_LT(kept.at("max_drift")[4], 1e-12);
+  EXPECT_GE(kept.at("reset_total").back(), 1);
+  // while without it the particle keeps the wrong gamma (1.66 measured, its rates scaled
+  // by 1/gamma = 0.6 away from any wall) for good.
+  const auto lost = drift(0);
+  EXPECT_GT(lost.at("max_drift").back(), 0.1);
+  EXPECT_EQ(lost.at("reset_total").back(), 0);
+}
+
 TEST(Stability, TooLargeFixedTimeStepStopsWithTheGuardsMessage) {
   // Given the dam break with a fixed time step 40 times the stable one and a frame
   // every millisecond,

@@ -125,6 +125,36 @@ TEST(Geometry, PolygonFillMatchesItsArea) {
   EXPECT_EQ(wall, 0u);
 }
 
+TEST(Geometry, FluidRowsStayHalfASpacingInsideABoxThatIsNotWholeSpacings) {
+  // Given a fluid box 1 m x 0.5 m in a tank of the same size, at dp = 1/54.5 m (54.5 x
+  // 27.25 spacings: the SPHERIC tank's width at H/30 is 54.5 spacings too),
+  const double dp = 1.0 / 54.5;
+  const nlohmann::json scene = {
+      {"dimension", 2},
+      {"discretisation", {{"spacing", dp}}},
+      {"domain", {{"min", {-0.2, -0.2}}, {"max", {1.2, 1.0}}}},
+      {"geometry",
+       {{{"type", "fluid_box"}, {"name", "water"}, {"min", {0, 0}}, {"max", {1.0, 0.5}}},
+        {{"type", "wall_box"}, {"min", {0, 0}}, {"max", {1.0, 0.8}}, {"open_top", true}}}},
+      {"kernel", {{"type", "kernel.cubic_spline"}}},
+      {"eos", {{"type", "eos.tait"}}},
+      {"integrator", {{"type", "integrator.symplectic"}}},
+      {"run", {{"end_time", 0.1}}}};
+  // then it holds 54 x 27 rows, every one at least 0.45 dp inside the box (55 columns put
+  // the last 0.05 dp from the wall x = 1 m),
+  EXPECT_EQ(counts(scene).first, 54u * 27);
+  // and the log says that the box is not a whole number of spacings along x and y.
+  test::SceneFile file(scene);
+  const auto r = test::run_flumen("plan " + file.path);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("/geometry/0 ('water'): 1 m along x is 54.5 spacings: 54 rows fill "
+                          "0.99083 m of it, the last 1 dp from its max face"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("0.5 m along y is 27.25 spacings: 27 rows"), std::string::npos)
+      << r.output;
+}
+
 void expect_plan_error(const nlohmann::json& json, const std::string& fragment) {
   test::SceneFile scene(json);
   const auto r = test::run_flumen("plan " + scene.path);
