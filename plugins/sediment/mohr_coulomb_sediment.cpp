@@ -303,10 +303,9 @@ class MohrCoulombSediment final : public Component<D> {
   // face steeper than phi; with repose_surface fixed_bed, the highest fixed particle of its
   // column where the fixed bed's surface (under any mobile grains resting on it) is steeper.
   bool avalanches(std::size_t i, std::span<const Vec<D>> x) const {
+    const std::vector<long>& tops = fixed_bed_repose_ ? fixed_top_ : top_;
     const long col = column_[i];
-    if (!fixed_bed_repose_) return top_[col] == long(i) && steeper_than_repose(col, x);
-    return avalanche_ && fixed_top_[col] == long(i) &&
-           surface_gradient(fixed_top_, col, x).norm() > tan_phi_;
+    return avalanche_ && tops[col] == long(i) && surface_gradient(tops, col, x).norm() > tan_phi_;
   }
   // theta_c/theta_c0 (docs/physics/sediment.md 8.3) at column `col` under a flow of
   // velocity `flow`: the bed's slopes along and across the flow's horizontal direction.
